@@ -1,0 +1,1 @@
+//! System tests: FMUs loaded as a foreign host would.
