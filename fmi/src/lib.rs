@@ -1,0 +1,20 @@
+//! FMI 2.0 Co-Simulation for Rust, shared by the exporters (our units) and the importer (master).
+//!
+//! - [`types`]: the C types of the standard.
+//! - [`variables`], [`model`]: the variable table and the safe [`model::CoSimModel`] trait a unit implements.
+//! - [`export`] and [`export_fmu!`]: the complete `fmi2*` C API, written once.
+//! - [`description`]: `modelDescription.xml` reader, writer and consistency checks.
+//! - [`import`]: loading a foreign FMU binary and its function table.
+//!
+//! The layer knows the standard and nothing of any particular model.
+
+pub mod description;
+pub mod export;
+pub mod import;
+pub mod model;
+pub mod types;
+pub mod units;
+pub mod variables;
+
+pub use model::{CoSimModel, InputSlopes, Log, ModelError, ModelResult, UnitInfo};
+pub use variables::{Causality, Initial, Start, VarType, Variability, Variable};

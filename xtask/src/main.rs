@@ -1,0 +1,248 @@
+//! Workspace tasks (the cargo `xtask` convention; alias in `.cargo/config.toml`).
+//!
+//! - `cargo xtask fmu`: builds the release `cdylib` of every unit (packages with
+//!   `[package.metadata.fmu] model-identifier`) and writes `target/fmu/<modelIdentifier>.fmu`.
+//! - `cargo xtask descriptions`: regenerates `model-descriptions/<id>/modelDescription.xml` from each
+//!   unit's variable table (through the unit's own `model_description` test with `FMI_BLESS=1`).
+
+use anyhow::{bail, Context, Result};
+use clap::{Parser, Subcommand};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+#[derive(Parser)]
+#[command(about = "Build tasks of the track co-simulation workspace")]
+struct Cli {
+    #[command(subcommand)]
+    task: Task,
+}
+
+#[derive(Subcommand)]
+enum Task {
+    /// Build every unit in release and package it as target/fmu/<modelIdentifier>.fmu.
+    Fmu {
+        /// Only these model identifiers (default: all units).
+        #[arg(long = "only")]
+        only: Vec<String>,
+    },
+    /// Regenerate model-descriptions/ from the units' variable tables.
+    Descriptions,
+}
+
+/// A workspace package that is an FMU.
+struct Unit {
+    package: String,
+    lib_name: String,
+    model_identifier: String,
+    manifest_dir: PathBuf,
+}
+
+struct Workspace {
+    root: PathBuf,
+    target: PathBuf,
+    units: Vec<Unit>,
+}
+
+fn cargo() -> Command {
+    Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+}
+
+fn workspace() -> Result<Workspace> {
+    let out = cargo()
+        .args(["metadata", "--no-deps", "--format-version", "1"])
+        .output()
+        .context("running `cargo metadata`")?;
+    if !out.status.success() {
+        bail!(
+            "`cargo metadata` failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let meta: serde_json::Value =
+        serde_json::from_slice(&out.stdout).context("parsing cargo metadata")?;
+    let root = PathBuf::from(meta["workspace_root"].as_str().context("workspace_root")?);
+    let target = PathBuf::from(
+        meta["target_directory"]
+            .as_str()
+            .context("target_directory")?,
+    );
+    let mut units = Vec::new();
+    for p in meta["packages"].as_array().context("packages")? {
+        let Some(id) = p["metadata"]["fmu"]["model-identifier"].as_str() else {
+            continue;
+        };
+        let lib = p["targets"]
+            .as_array()
+            .and_then(|ts| {
+                ts.iter().find(|t| {
+                    t["kind"]
+                        .as_array()
+                        .is_some_and(|k| k.iter().any(|k| k == "cdylib"))
+                })
+            })
+            .with_context(|| {
+                format!(
+                    "package {} declares an FMU but has no cdylib target",
+                    p["name"]
+                )
+            })?;
+        let manifest = PathBuf::from(p["manifest_path"].as_str().context("manifest_path")?);
+        units.push(Unit {
+            package: p["name"].as_str().unwrap_or_default().to_string(),
+            lib_name: lib["name"].as_str().unwrap_or_default().replace('-', "_"),
+            model_identifier: id.to_string(),
+            manifest_dir: manifest.parent().unwrap_or(Path::new(".")).to_path_buf(),
+        });
+    }
+    units.sort_by(|a, b| a.model_identifier.cmp(&b.model_identifier));
+    Ok(Workspace {
+        root,
+        target,
+        units,
+    })
+}
+
+fn run(cmd: &mut Command) -> Result<()> {
+    let status = cmd.status().with_context(|| format!("running {cmd:?}"))?;
+    if !status.success() {
+        bail!("{cmd:?} failed with {status}");
+    }
+    Ok(())
+}
+
+/// A small HTML page listing the variables, for the FMU's `documentation/` folder.
+fn documentation(xml: &str) -> Result<String> {
+    let md = fmi::description::ModelDescription::parse(xml)?;
+    let mut html = format!(
+        "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>{0}</title></head><body>\n<h1>{0}</h1>\n<p>{1}</p>\n\
+         <p>Sign convention: displacements, velocities, accelerations and forces positive upward. SI units.</p>\n\
+         <table border=\"1\"><tr><th>name</th><th>causality</th><th>start</th><th>unit</th><th>description</th></tr>\n",
+        md.model_name,
+        md.description.as_deref().unwrap_or("")
+    );
+    for v in &md.model_variables.variables {
+        html.push_str(&format!(
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            v.name,
+            v.causality.as_deref().unwrap_or("local"),
+            v.start_text().unwrap_or(""),
+            v.unit().unwrap_or(""),
+            v.description.as_deref().unwrap_or("")
+        ));
+    }
+    html.push_str("</table></body></html>\n");
+    Ok(html)
+}
+
+fn package(ws: &Workspace, only: &[String]) -> Result<()> {
+    let units: Vec<&Unit> = ws
+        .units
+        .iter()
+        .filter(|u| only.is_empty() || only.contains(&u.model_identifier))
+        .collect();
+    if units.is_empty() {
+        let known: Vec<_> = ws
+            .units
+            .iter()
+            .map(|u| u.model_identifier.as_str())
+            .collect();
+        bail!(
+            "no unit matches {only:?}; units in this workspace: {}",
+            known.join(", ")
+        );
+    }
+    let mut build = cargo();
+    build.args(["build", "--release"]);
+    for u in &units {
+        build.args(["-p", &u.package]);
+    }
+    run(&mut build)?;
+    let out_dir = ws.target.join("fmu");
+    std::fs::create_dir_all(&out_dir)?;
+    for u in units {
+        let id = &u.model_identifier;
+        let xml_path = ws
+            .root
+            .join("model-descriptions")
+            .join(id)
+            .join("modelDescription.xml");
+        let xml = std::fs::read_to_string(&xml_path).with_context(|| {
+            format!(
+                "reading {} (run `cargo xtask descriptions`)",
+                xml_path.display()
+            )
+        })?;
+        let so = ws
+            .target
+            .join("release")
+            .join(format!("lib{}.so", u.lib_name));
+        let binary = std::fs::read(&so).with_context(|| format!("reading {}", so.display()))?;
+        let fmu_path = out_dir.join(format!("{id}.fmu"));
+        let file = std::fs::File::create(&fmu_path)
+            .with_context(|| format!("creating {}", fmu_path.display()))?;
+        let mut zip = zip::ZipWriter::new(file);
+        let options = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Deflated);
+        zip.start_file("modelDescription.xml", options)?;
+        zip.write_all(xml.as_bytes())?;
+        zip.add_directory("binaries/", options)?;
+        zip.add_directory("binaries/linux64/", options)?;
+        zip.start_file(format!("binaries/linux64/{id}.so"), options)?;
+        zip.write_all(&binary)?;
+        zip.add_directory("documentation/", options)?;
+        zip.start_file("documentation/index.html", options)?;
+        zip.write_all(documentation(&xml)?.as_bytes())?;
+        let resources = u.manifest_dir.join("resources");
+        if resources.is_dir() {
+            zip.add_directory("resources/", options)?;
+            let mut entries: Vec<_> = std::fs::read_dir(&resources)?.collect::<Result<_, _>>()?;
+            entries.sort_by_key(|e| e.file_name());
+            for entry in entries {
+                if entry.file_type()?.is_file() {
+                    zip.start_file(
+                        format!("resources/{}", entry.file_name().to_string_lossy()),
+                        options,
+                    )?;
+                    zip.write_all(&std::fs::read(entry.path())?)?;
+                }
+            }
+        }
+        zip.finish()?;
+        println!("wrote {}", fmu_path.display());
+    }
+    Ok(())
+}
+
+fn descriptions(ws: &Workspace) -> Result<()> {
+    for u in &ws.units {
+        run(cargo()
+            .args([
+                "test",
+                "--quiet",
+                "-p",
+                &u.package,
+                "--test",
+                "model_description",
+            ])
+            .env("FMI_BLESS", "1"))?;
+        println!(
+            "wrote {}",
+            ws.root
+                .join("model-descriptions")
+                .join(&u.model_identifier)
+                .join("modelDescription.xml")
+                .display()
+        );
+    }
+    Ok(())
+}
+
+fn main() -> Result<()> {
+    let cli = Cli::parse();
+    let ws = workspace()?;
+    match cli.task {
+        Task::Fmu { only } => package(&ws, &only),
+        Task::Descriptions => descriptions(&ws),
+    }
+}
