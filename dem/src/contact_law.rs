@@ -1,0 +1,177 @@
+//! Contact law: linear spring–dashpot in the normal direction, incremental tangential spring
+//! with Coulomb slider and dashpot (Cundall & Strack 1979; LAMMPS `gran/hooke/history`).
+//!
+//! With `n` the unit normal from body i to body j, `δ` the overlap (m), `v` the velocity of j
+//! relative to i at the contact point (m/s), `v_n = v·n`, `v_t = v − v_n n`:
+//! - normal force on j: `f_n = max(0, k_n δ − c_n v_n)` (N), `c_n = 2 ζ √(m* k_n)`;
+//! - tangential spring `u_t` (m): rotated onto the current tangent plane (projection, length kept),
+//!   then `u_t += v_t Δt`; trial force `F_t = −k_t u_t − c_t v_t`, `c_t = 2 ζ √(m* k_t)`;
+//!   if `|F_t| > μ f_n` it is scaled to `μ f_n` and the spring is reset to
+//!   `u_t = −(F_t + c_t v_t)/k_t` (gross sliding);
+//! - force on j: `F = f_n n + F_t`; on i: `−F`. `m* = m_i m_j/(m_i + m_j)` (kg).
+
+use crate::math::Vec3;
+use crate::narrow_phase::PlaneCache;
+use serde::{Deserialize, Serialize};
+
+/// Parameters of the contact law for one pair of materials.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ContactParams {
+    /// Normal stiffness k_n (N/m). Seed paper (BLOKS3D): 2 MN/m.
+    pub normal_stiffness: f64,
+    /// Tangential stiffness k_t (N/m). Seed paper: 1 MN/m (k_n/2).
+    pub shear_stiffness: f64,
+    /// Coulomb friction coefficient μ = tan(φ) (−).
+    pub friction: f64,
+    /// Viscous damping as a ratio ζ of the critical damping of the pair (−).
+    pub damping_ratio: f64,
+}
+
+impl ContactParams {
+    /// Ballast defaults: k_n = 2 MN/m, k_t = 1 MN/m (seed paper), μ = tan 31° ≈ 0.60 (a common
+    /// ballast inter-particle friction angle, stand-in until the seed's Table 1 is known),
+    /// ζ = 0.05 (stand-in).
+    pub fn ballast() -> Self {
+        ContactParams {
+            normal_stiffness: 2.0e6,
+            shear_stiffness: 1.0e6,
+            friction: 31f64.to_radians().tan(),
+            damping_ratio: 0.05,
+        }
+    }
+    /// Same stiffness with shear stiffness k_n/2, given friction and damping ratio.
+    pub fn linear(normal_stiffness: f64, friction: f64, damping_ratio: f64) -> Self {
+        ContactParams {
+            normal_stiffness,
+            shear_stiffness: 0.5 * normal_stiffness,
+            friction,
+            damping_ratio,
+        }
+    }
+}
+
+/// Table of contact parameters for every pair of material indices (symmetric).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ContactTable {
+    n: usize,
+    table: Vec<ContactParams>,
+}
+
+impl ContactTable {
+    /// `n` materials, every pair with the same parameters.
+    pub fn uniform(n: usize, params: ContactParams) -> Self {
+        ContactTable {
+            n,
+            table: vec![params; n * n],
+        }
+    }
+    /// Sets the parameters of material pair (a, b) and (b, a).
+    pub fn set(&mut self, a: usize, b: usize, params: ContactParams) {
+        self.table[a * self.n + b] = params;
+        self.table[b * self.n + a] = params;
+    }
+    /// Parameters for material pair (a, b).
+    #[inline]
+    pub fn get(&self, a: usize, b: usize) -> &ContactParams {
+        &self.table[a * self.n + b]
+    }
+    /// Number of materials.
+    pub fn materials(&self) -> usize {
+        self.n
+    }
+    /// All parameter sets (for stability estimates).
+    pub fn all(&self) -> &[ContactParams] {
+        &self.table
+    }
+}
+
+/// History of one contact, carried between steps and part of the saved state.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ContactHistory {
+    /// Tangential spring displacement u_t (m, world frame, of j relative to i).
+    pub shear: Vec3,
+    /// Common-plane cache of the narrow phase (normal from i to j).
+    pub plane: PlaneCache,
+    /// Contact point at the last evaluation (m).
+    pub point: Vec3,
+    /// Overlap at the last evaluation (m), 0 when apart.
+    pub overlap: f64,
+    /// Normal force magnitude at the last evaluation (N).
+    pub normal_force: f64,
+}
+
+/// Evaluates the contact law; returns the force on body j (N) and updates the history.
+///
+/// `v_rel`: velocity of j relative to i at the contact point (m/s); `m_eff` (kg); `dt` (s).
+#[inline]
+pub fn contact_force(
+    p: &ContactParams,
+    normal: Vec3,
+    overlap: f64,
+    v_rel: Vec3,
+    m_eff: f64,
+    dt: f64,
+    h: &mut ContactHistory,
+) -> Vec3 {
+    let vn = v_rel.dot(normal);
+    let vt = v_rel - normal * vn;
+    let c_n = 2.0 * p.damping_ratio * (m_eff * p.normal_stiffness).sqrt();
+    let fn_ = (p.normal_stiffness * overlap - c_n * vn).max(0.0);
+    // rotate the spring onto the current tangent plane, keeping its length
+    let mut u = h.shear;
+    let u2 = u.norm_squared();
+    if u2 > 0.0 {
+        let un = u.dot(normal);
+        u -= normal * un;
+        let l2 = u.norm_squared();
+        if l2 > 0.0 {
+            u *= (u2 / l2).sqrt();
+        }
+    }
+    u += vt * dt;
+    let c_t = 2.0 * p.damping_ratio * (m_eff * p.shear_stiffness).sqrt();
+    let mut ft = u * (-p.shear_stiffness) - vt * c_t;
+    let ft2 = ft.norm_squared();
+    let limit = p.friction * fn_;
+    if ft2 > limit * limit {
+        let scale = if ft2 > 0.0 { limit / ft2.sqrt() } else { 0.0 };
+        ft *= scale;
+        if p.shear_stiffness > 0.0 {
+            u = (ft + vt * c_t) * (-1.0 / p.shear_stiffness);
+        }
+    }
+    h.shear = u;
+    h.overlap = overlap;
+    h.normal_force = fn_;
+    normal * fn_ + ft
+}
+
+/// Clears the force-carrying part of a history when the bodies separate (keeps the plane cache).
+#[inline]
+pub fn release(h: &mut ContactHistory) {
+    if h.overlap == 0.0 && h.normal_force == 0.0 {
+        return;
+    }
+    h.shear = Vec3::ZERO;
+    h.overlap = 0.0;
+    h.normal_force = 0.0;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sliding_force_is_capped_at_coulomb_limit() {
+        let p = ContactParams::linear(1e6, 0.5, 0.0);
+        let mut h = ContactHistory::default();
+        let n = Vec3::new(0.0, 0.0, 1.0);
+        let mut f = Vec3::ZERO;
+        for _ in 0..1000 {
+            f = contact_force(&p, n, 1e-4, Vec3::new(1.0, 0.0, 0.0), 1.0, 1e-5, &mut h);
+        }
+        assert!((f.z - 100.0).abs() < 1e-12);
+        assert!((f.x + 50.0).abs() < 1e-9);
+        assert!((h.shear.x - 50.0 / 0.5e6).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,790 @@
+//! Narrow phase: contact geometry — one normal, one overlap and one contact point per pair.
+//!
+//! **Polyhedron–polyhedron: common plane by separating-axis search, warm-started.**
+//! For a direction `n` (from body A to body B) the overlap of the two support planes is
+//! `δ(n) = max_{a∈A} n·a − min_{b∈B} n·b` (m). The common plane of Nezami's fast common-plane
+//! method maximises the smallest vertex distance to the plane, i.e. it minimises `δ(n)` over
+//! unit `n`; for convex polyhedra the minimum is attained on a facet normal of the Minkowski
+//! difference A ⊖ B: a face normal of A, a face normal of B, or `e_A × e_B` for an edge pair whose
+//! Gauss-map arcs cross (a *Minkowski face*, Gregorius 2013). We search exactly these axes:
+//! - a new pair, or a pair that was apart and is no longer separated along its cached axis:
+//!   all faces of both bodies and all edge pairs passing the Minkowski-face test;
+//! - a touching pair: only features at the vertices near the support planes of the cached normal
+//!   (within `ε = 0.05 r_bound + δ`), which contain every feature reachable in one step;
+//! - a separated pair whose cached axis still separates (`δ < 0`): nothing else (one support
+//!   evaluation per body).
+//! The plane lies midway between the two support planes; the overlap is `δ(n*)`; the contact
+//! point is the depth-weighted centroid of the incident face clipped by the reference face (face
+//! features) or the midpoint of the closest points of the two edges (edge–edge), projected onto
+//! the common plane. Depth weights make the point vary continuously as vertices enter and leave
+//! the overlap region; `δ` is continuous when the optimal feature switches, since both features
+//! give the same `δ` at the switch.
+
+use crate::math::{Mat3, Vec3};
+use crate::shape::{ConvexPolyhedron, MAX_FACE_VERTICES, MAX_VERTICES};
+use serde::{Deserialize, Serialize};
+
+/// Geometry of one contact: unit normal from the first to the second body, overlap (m, > 0
+/// when touching) and the contact point (m, world frame, on the common plane).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactGeometry {
+    /// Unit normal pointing from the first body to the second.
+    pub normal: Vec3,
+    /// Overlap depth (m), positive when touching.
+    pub overlap: f64,
+    /// Contact point (m).
+    pub point: Vec3,
+}
+
+/// Which feature pair defines the common plane of a polyhedron pair (cached between steps).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Feature {
+    /// No axis cached yet.
+    #[default]
+    None,
+    /// Face of the first body.
+    FaceA(u16),
+    /// Face of the second body.
+    FaceB(u16),
+    /// Edge of the first × edge of the second.
+    Edges(u16, u16),
+    /// Axis found for a sphere or wall contact.
+    Other,
+}
+
+/// Pose of a scaled polyhedron: centroid, rotation (body → world) and uniform scale.
+#[derive(Clone, Copy, Debug)]
+pub struct Pose {
+    /// Centroid (m).
+    pub x: Vec3,
+    /// Rotation body → world.
+    pub r: Mat3,
+    /// Uniform scale of the shape.
+    pub s: f64,
+}
+
+impl Pose {
+    #[inline]
+    fn to_world(&self, v: Vec3) -> Vec3 {
+        self.x + self.r.mul_vec(v * self.s)
+    }
+}
+
+/// Sphere–sphere contact, normal from sphere i to sphere j.
+#[inline]
+pub fn sphere_sphere(xi: Vec3, ri: f64, xj: Vec3, rj: f64) -> Option<ContactGeometry> {
+    let d = xj - xi;
+    let d2 = d.norm_squared();
+    let rs = ri + rj;
+    if d2 >= rs * rs {
+        return None;
+    }
+    let dist = d2.sqrt();
+    let normal = if dist > 0.0 {
+        d * (1.0 / dist)
+    } else {
+        Vec3::new(0.0, 0.0, 1.0)
+    };
+    let overlap = rs - dist;
+    Some(ContactGeometry {
+        normal,
+        overlap,
+        point: xi + normal * (ri - 0.5 * overlap),
+    })
+}
+
+/// Sphere–plane contact; the plane passes through `p` with unit normal `nw` pointing into the
+/// domain. The normal returned points from the sphere into the wall (`−nw`).
+#[inline]
+pub fn sphere_plane(x: Vec3, r: f64, p: Vec3, nw: Vec3) -> Option<ContactGeometry> {
+    let dist = (x - p).dot(nw);
+    let overlap = r - dist;
+    if overlap <= 0.0 {
+        return None;
+    }
+    Some(ContactGeometry {
+        normal: -nw,
+        overlap,
+        point: x - nw * (r - 0.5 * overlap),
+    })
+}
+
+/// Polyhedron–plane contact: overlap = deepest vertex penetration; point = centroid of the
+/// penetrating vertices weighted by their depth, placed midway into the overlap.
+pub fn polyhedron_plane(
+    poly: &ConvexPolyhedron,
+    pose: &Pose,
+    p: Vec3,
+    nw: Vec3,
+) -> Option<ContactGeometry> {
+    let nl = pose.r.tr_mul_vec(nw) * pose.s;
+    let base = (pose.x - p).dot(nw);
+    let mut max_depth = 0.0;
+    let mut wsum = 0.0;
+    let mut acc = Vec3::ZERO;
+    for v in &poly.vertices {
+        let depth = -(base + nl.dot(*v));
+        if depth > 0.0 {
+            wsum += depth;
+            acc += *v * depth;
+            if depth > max_depth {
+                max_depth = depth;
+            }
+        }
+    }
+    if max_depth <= 0.0 {
+        return None;
+    }
+    let c = pose.to_world(acc * (1.0 / wsum));
+    // project onto the wall plane, then half the overlap into the wall side of the particle
+    let c_on_wall = c - nw * (c - p).dot(nw);
+    Some(ContactGeometry {
+        normal: -nw,
+        overlap: max_depth,
+        point: c_on_wall + nw * (0.5 * max_depth),
+    })
+}
+
+/// Distance along `nw` from the plane to the lowest point of a polyhedron (m; negative inside).
+pub fn polyhedron_plane_gap(poly: &ConvexPolyhedron, pose: &Pose, p: Vec3, nw: Vec3) -> f64 {
+    let nl = pose.r.tr_mul_vec(nw) * pose.s;
+    let min = poly
+        .vertices
+        .iter()
+        .map(|v| nl.dot(*v))
+        .fold(f64::INFINITY, f64::min);
+    (pose.x - p).dot(nw) + min
+}
+
+/// Polyhedron–sphere contact, normal from the polyhedron to the sphere.
+pub fn polyhedron_sphere(
+    poly: &ConvexPolyhedron,
+    pose: &Pose,
+    c: Vec3,
+    r: f64,
+) -> Option<ContactGeometry> {
+    // sphere centre in the unit-scale body frame
+    let cl = pose.r.tr_mul_vec(c - pose.x) * (1.0 / pose.s);
+    let rl = r / pose.s;
+    let mut max_s = f64::NEG_INFINITY;
+    let mut max_f = 0;
+    for (f, face) in poly.faces.iter().enumerate() {
+        let s = face.normal.dot(cl) - face.offset;
+        if s > max_s {
+            max_s = s;
+            max_f = f;
+        }
+    }
+    if max_s >= rl {
+        return None;
+    }
+    let (q, nl, dist) = if max_s <= 0.0 {
+        let n = poly.faces[max_f].normal;
+        (cl - n * max_s, n, max_s)
+    } else {
+        // outside: closest point on the faces that face the centre
+        let mut best_d2 = f64::INFINITY;
+        let mut best_q = cl;
+        for (f, face) in poly.faces.iter().enumerate() {
+            let s = face.normal.dot(cl) - face.offset;
+            if s <= 0.0 {
+                continue;
+            }
+            let lp = poly.face_loop(f);
+            let proj = cl - face.normal * s;
+            let mut inside = true;
+            for k in 0..lp.len() {
+                let a = poly.vertices[lp[k] as usize];
+                let b = poly.vertices[lp[(k + 1) % lp.len()] as usize];
+                if (b - a).cross(face.normal).dot(proj - a) > 0.0 {
+                    inside = false;
+                    break;
+                }
+            }
+            let cand = if inside {
+                proj
+            } else {
+                let mut bq = proj;
+                let mut bd = f64::INFINITY;
+                for k in 0..lp.len() {
+                    let a = poly.vertices[lp[k] as usize];
+                    let b = poly.vertices[lp[(k + 1) % lp.len()] as usize];
+                    let e = b - a;
+                    let t = ((cl - a).dot(e) / e.norm_squared()).clamp(0.0, 1.0);
+                    let qq = a + e * t;
+                    let d = (cl - qq).norm_squared();
+                    if d < bd {
+                        bd = d;
+                        bq = qq;
+                    }
+                }
+                bq
+            };
+            let d2 = (cl - cand).norm_squared();
+            if d2 < best_d2 {
+                best_d2 = d2;
+                best_q = cand;
+            }
+        }
+        let d = best_d2.sqrt();
+        if d >= rl {
+            return None;
+        }
+        let n = if d > 0.0 {
+            (cl - best_q) * (1.0 / d)
+        } else {
+            poly.faces[max_f].normal
+        };
+        (best_q, n, d)
+    };
+    let overlap = (rl - dist) * pose.s;
+    let normal = pose.r.mul_vec(nl);
+    let qw = pose.to_world(q);
+    Some(ContactGeometry {
+        normal,
+        overlap,
+        point: qw - normal * (0.5 * overlap),
+    })
+}
+
+#[inline]
+fn support_max(poly: &ConvexPolyhedron, pose: &Pose, n: Vec3) -> f64 {
+    let nl = pose.r.tr_mul_vec(n);
+    let mut m = f64::NEG_INFINITY;
+    for v in &poly.vertices {
+        m = m.max(nl.dot(*v));
+    }
+    n.dot(pose.x) + pose.s * m
+}
+
+#[inline]
+fn support_min(poly: &ConvexPolyhedron, pose: &Pose, n: Vec3) -> f64 {
+    let nl = pose.r.tr_mul_vec(n);
+    let mut m = f64::INFINITY;
+    for v in &poly.vertices {
+        m = m.min(nl.dot(*v));
+    }
+    n.dot(pose.x) + pose.s * m
+}
+
+/// Small fixed bitset (up to 256 members) for candidate features; no allocation.
+#[derive(Clone, Copy, Default)]
+struct Bits([u64; 4]);
+impl Bits {
+    #[inline]
+    fn set(&mut self, i: usize) {
+        self.0[i >> 6] |= 1 << (i & 63);
+    }
+    #[inline]
+    fn get(&self, i: usize) -> bool {
+        self.0[i >> 6] & (1 << (i & 63)) != 0
+    }
+}
+
+struct Best {
+    overlap: f64,
+    normal: Vec3,
+    feature: Feature,
+}
+
+impl Best {
+    #[inline]
+    fn offer(&mut self, overlap: f64, normal: Vec3, feature: Feature) {
+        if overlap < self.overlap {
+            self.overlap = overlap;
+            self.normal = normal;
+            self.feature = feature;
+        }
+    }
+}
+
+#[inline]
+fn face_a_overlap(
+    a: &ConvexPolyhedron,
+    pa: &Pose,
+    b: &ConvexPolyhedron,
+    pb: &Pose,
+    f: usize,
+) -> (f64, Vec3) {
+    let face = &a.faces[f];
+    let n = pa.r.mul_vec(face.normal);
+    let plane = n.dot(pa.x) + pa.s * face.offset;
+    (plane - support_min(b, pb, n), n)
+}
+
+#[inline]
+fn face_b_overlap(
+    a: &ConvexPolyhedron,
+    pa: &Pose,
+    b: &ConvexPolyhedron,
+    pb: &Pose,
+    g: usize,
+) -> (f64, Vec3) {
+    let face = &b.faces[g];
+    let nb = pb.r.mul_vec(face.normal);
+    let plane = nb.dot(pb.x) + pb.s * face.offset;
+    // axis from A to B is −nb; overlap = plane_B − min_{a} nb·a
+    (plane - support_min(a, pa, nb), -nb)
+}
+
+/// Edge–edge axis for a Minkowski face, or `None` when the arcs do not cross / edges parallel.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+fn edge_pair_overlap(
+    a: &ConvexPolyhedron,
+    pa: &Pose,
+    ra_faces: &[Vec3],
+    b: &ConvexPolyhedron,
+    pb: &Pose,
+    rb_faces: &[Vec3],
+    ea: usize,
+    eb: usize,
+) -> Option<(f64, Vec3)> {
+    let e1 = &a.edges[ea];
+    let e2 = &b.edges[eb];
+    let an1 = ra_faces[e1.face_left as usize];
+    let an2 = ra_faces[e1.face_right as usize];
+    let c = -rb_faces[e2.face_left as usize];
+    let d = -rb_faces[e2.face_right as usize];
+    let bxa = an2.cross(an1);
+    let dxc = d.cross(c);
+    let cba = c.dot(bxa);
+    let dba = d.dot(bxa);
+    let adc = an1.dot(dxc);
+    let bdc = an2.dot(dxc);
+    if !(cba * dba < 0.0 && adc * bdc < 0.0 && cba * bdc > 0.0) {
+        return None;
+    }
+    let pa0 = pa.to_world(a.vertices[e1.a as usize]);
+    let pa1 = pa.to_world(a.vertices[e1.b as usize]);
+    let pb0 = pb.to_world(b.vertices[e2.a as usize]);
+    let pb1 = pb.to_world(b.vertices[e2.b as usize]);
+    let n = (pa1 - pa0).cross(pb1 - pb0);
+    let len = n.norm();
+    if len < 1e-12 * (pa1 - pa0).norm() * (pb1 - pb0).norm() {
+        return None;
+    }
+    let mut n = n * (1.0 / len);
+    if n.dot(pa0 - pa.x) < 0.0 {
+        n = -n;
+    }
+    Some((n.dot(pa0 - pb0), n))
+}
+
+/// Persistent narrow-phase data of a polyhedron pair (kept in the contact history).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct PlaneCache {
+    /// Cached common-plane normal (A → B, world).
+    pub normal: Vec3,
+    /// Feature that produced it.
+    pub feature: Feature,
+    /// Whether the pair touched at the last evaluation.
+    pub touching: bool,
+}
+
+/// Rotated face normals of a polyhedron, in a stack buffer.
+fn world_face_normals(poly: &ConvexPolyhedron, pose: &Pose, out: &mut [Vec3; 2 * MAX_VERTICES]) {
+    for (k, f) in poly.faces.iter().enumerate() {
+        out[k] = pose.r.mul_vec(f.normal);
+    }
+}
+
+/// Polyhedron–polyhedron common plane, warm-started from `cache` (updated in place).
+pub fn polyhedron_polyhedron(
+    a: &ConvexPolyhedron,
+    pa: &Pose,
+    b: &ConvexPolyhedron,
+    pb: &Pose,
+    cache: &mut PlaneCache,
+) -> Option<ContactGeometry> {
+    let have_axis = cache.feature != Feature::None;
+    if have_axis {
+        let n0 = cache.normal;
+        let d0 = support_max(a, pa, n0) - support_min(b, pb, n0);
+        if d0 < 0.0 {
+            cache.touching = false;
+            return None;
+        }
+    }
+    let mut fa = [Vec3::ZERO; 2 * MAX_VERTICES];
+    let mut fb = [Vec3::ZERO; 2 * MAX_VERTICES];
+    world_face_normals(a, pa, &mut fa);
+    world_face_normals(b, pb, &mut fb);
+    let mut best = Best {
+        overlap: f64::INFINITY,
+        normal: Vec3::ZERO,
+        feature: Feature::None,
+    };
+    if have_axis && cache.touching {
+        local_search(a, pa, &fa, b, pb, &fb, cache.normal, &mut best);
+    } else {
+        full_search(a, pa, &fa, b, pb, &fb, &mut best);
+    }
+    if best.feature == Feature::None {
+        // no valid axis (should not happen for closed convex shapes): keep the centre line
+        let n = (pb.x - pa.x).normalized();
+        best.normal = n;
+        best.overlap = support_max(a, pa, n) - support_min(b, pb, n);
+        best.feature = Feature::Other;
+    }
+    cache.normal = best.normal;
+    cache.feature = best.feature;
+    if best.overlap <= 0.0 {
+        cache.touching = false;
+        return None;
+    }
+    cache.touching = true;
+    let n = best.normal;
+    let point = contact_point(a, pa, &fa, b, pb, &fb, &best);
+    let s_a = support_max(a, pa, n);
+    let mid = s_a - 0.5 * best.overlap;
+    Some(ContactGeometry {
+        normal: n,
+        overlap: best.overlap,
+        point: point - n * (n.dot(point) - mid),
+    })
+}
+
+#[allow(clippy::too_many_arguments)]
+fn full_search(
+    a: &ConvexPolyhedron,
+    pa: &Pose,
+    fa: &[Vec3],
+    b: &ConvexPolyhedron,
+    pb: &Pose,
+    fb: &[Vec3],
+    best: &mut Best,
+) {
+    for f in 0..a.faces.len() {
+        let (d, n) = face_a_overlap(a, pa, b, pb, f);
+        best.offer(d, n, Feature::FaceA(f as u16));
+    }
+    for g in 0..b.faces.len() {
+        let (d, n) = face_b_overlap(a, pa, b, pb, g);
+        best.offer(d, n, Feature::FaceB(g as u16));
+    }
+    for ea in 0..a.edges.len() {
+        for eb in 0..b.edges.len() {
+            if let Some((d, n)) = edge_pair_overlap(a, pa, fa, b, pb, fb, ea, eb) {
+                best.offer(d, n, Feature::Edges(ea as u16, eb as u16));
+            }
+        }
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn local_search(
+    a: &ConvexPolyhedron,
+    pa: &Pose,
+    fa: &[Vec3],
+    b: &ConvexPolyhedron,
+    pb: &Pose,
+    fb: &[Vec3],
+    n0: Vec3,
+    best: &mut Best,
+) {
+    let na = pa.r.tr_mul_vec(n0);
+    let nb = pb.r.tr_mul_vec(n0);
+    let mut max_a = f64::NEG_INFINITY;
+    for v in &a.vertices {
+        max_a = max_a.max(na.dot(*v));
+    }
+    let mut min_b = f64::INFINITY;
+    for v in &b.vertices {
+        min_b = min_b.min(nb.dot(*v));
+    }
+    let d0 = n0.dot(pa.x) + pa.s * max_a - (n0.dot(pb.x) + pb.s * min_b);
+    let eps_a = (0.05 * a.bounding_radius * pa.s + d0.max(0.0)) / pa.s;
+    let eps_b = (0.05 * b.bounding_radius * pb.s + d0.max(0.0)) / pb.s;
+    let mut faces_a = Bits::default();
+    let mut edges_a = Bits::default();
+    let mut faces_b = Bits::default();
+    let mut edges_b = Bits::default();
+    let mut list_ea = [0u16; 3 * MAX_VERTICES];
+    let mut n_ea = 0;
+    let mut list_eb = [0u16; 3 * MAX_VERTICES];
+    let mut n_eb = 0;
+    for (k, v) in a.vertices.iter().enumerate() {
+        if na.dot(*v) >= max_a - eps_a {
+            for &f in &a.vertex_faces
+                [a.vertex_face_start[k] as usize..a.vertex_face_start[k + 1] as usize]
+            {
+                let f = f as usize;
+                if !faces_a.get(f) {
+                    faces_a.set(f);
+                    if fa[f].dot(n0) > 0.0 {
+                        let (d, n) = face_a_overlap(a, pa, b, pb, f);
+                        best.offer(d, n, Feature::FaceA(f as u16));
+                    }
+                }
+            }
+            for &e in &a.vertex_edges
+                [a.vertex_edge_start[k] as usize..a.vertex_edge_start[k + 1] as usize]
+            {
+                if !edges_a.get(e as usize) {
+                    edges_a.set(e as usize);
+                    list_ea[n_ea] = e;
+                    n_ea += 1;
+                }
+            }
+        }
+    }
+    for (k, v) in b.vertices.iter().enumerate() {
+        if nb.dot(*v) <= min_b + eps_b {
+            for &g in &b.vertex_faces
+                [b.vertex_face_start[k] as usize..b.vertex_face_start[k + 1] as usize]
+            {
+                let g = g as usize;
+                if !faces_b.get(g) {
+                    faces_b.set(g);
+                    if fb[g].dot(n0) < 0.0 {
+                        let (d, n) = face_b_overlap(a, pa, b, pb, g);
+                        best.offer(d, n, Feature::FaceB(g as u16));
+                    }
+                }
+            }
+            for &e in &b.vertex_edges
+                [b.vertex_edge_start[k] as usize..b.vertex_edge_start[k + 1] as usize]
+            {
+                if !edges_b.get(e as usize) {
+                    edges_b.set(e as usize);
+                    list_eb[n_eb] = e;
+                    n_eb += 1;
+                }
+            }
+        }
+    }
+    for &ea in &list_ea[..n_ea] {
+        for &eb in &list_eb[..n_eb] {
+            if let Some((d, n)) = edge_pair_overlap(a, pa, fa, b, pb, fb, ea as usize, eb as usize)
+            {
+                best.offer(d, n, Feature::Edges(ea, eb));
+            }
+        }
+    }
+}
+
+/// Sutherland–Hodgman clip of `poly[..n]` by the half-space `s·p ≤ off`; returns the new count.
+fn clip(poly: &mut [Vec3; 4 * MAX_FACE_VERTICES], n: usize, s: Vec3, off: f64) -> usize {
+    let mut out = [Vec3::ZERO; 4 * MAX_FACE_VERTICES];
+    let mut m = 0;
+    for k in 0..n {
+        let p = poly[k];
+        let q = poly[(k + 1) % n];
+        let dp = s.dot(p) - off;
+        let dq = s.dot(q) - off;
+        if dp <= 0.0 {
+            if m < out.len() {
+                out[m] = p;
+                m += 1;
+            }
+        }
+        if (dp < 0.0 && dq > 0.0) || (dp > 0.0 && dq < 0.0) {
+            let t = dp / (dp - dq);
+            if m < out.len() {
+                out[m] = p + (q - p) * t;
+                m += 1;
+            }
+        }
+    }
+    poly[..m].copy_from_slice(&out[..m]);
+    m
+}
+
+/// Depth-weighted centroid of the incident face of `inc` clipped by face `rf` of `refp`.
+/// `nref` is the reference face normal (world) pointing towards the incident body.
+#[allow(clippy::too_many_arguments)]
+fn face_contact_point(
+    refp: &ConvexPolyhedron,
+    pr: &Pose,
+    rf: usize,
+    nref: Vec3,
+    inc: &ConvexPolyhedron,
+    pi: &Pose,
+    fi: &[Vec3],
+) -> Vec3 {
+    // incident face: most anti-parallel to nref
+    let mut g_best = 0;
+    let mut dmin = f64::INFINITY;
+    for (g, n) in fi.iter().enumerate().take(inc.faces.len()) {
+        let d = n.dot(nref);
+        if d < dmin {
+            dmin = d;
+            g_best = g;
+        }
+    }
+    let mut poly = [Vec3::ZERO; 4 * MAX_FACE_VERTICES];
+    let lp = inc.face_loop(g_best);
+    let mut n = lp.len();
+    for (k, &v) in lp.iter().enumerate() {
+        poly[k] = pi.to_world(inc.vertices[v as usize]);
+    }
+    let rl = refp.face_loop(rf);
+    let plane = nref.dot(pr.x) + pr.s * refp.faces[rf].offset;
+    for k in 0..rl.len() {
+        let a = pr.to_world(refp.vertices[rl[k] as usize]);
+        let b = pr.to_world(refp.vertices[rl[(k + 1) % rl.len()] as usize]);
+        let s = (b - a).cross(nref);
+        n = clip(&mut poly, n, s, s.dot(a));
+        if n == 0 {
+            break;
+        }
+    }
+    let mut wsum = 0.0;
+    let mut acc = Vec3::ZERO;
+    for p in &poly[..n] {
+        let depth = plane - nref.dot(*p);
+        if depth > 0.0 {
+            wsum += depth;
+            acc += *p * depth;
+        }
+    }
+    if wsum > 0.0 {
+        return acc * (1.0 / wsum);
+    }
+    // fallback: deepest vertex of the incident body
+    let nl = pi.r.tr_mul_vec(nref);
+    let mut best = inc.vertices[0];
+    let mut m = f64::INFINITY;
+    for v in &inc.vertices {
+        let d = nl.dot(*v);
+        if d < m {
+            m = d;
+            best = *v;
+        }
+    }
+    pi.to_world(best)
+}
+
+/// Closest points of segments p0p1 and q0q1; returns their midpoint.
+fn segment_midpoint(p0: Vec3, p1: Vec3, q0: Vec3, q1: Vec3) -> Vec3 {
+    let d1 = p1 - p0;
+    let d2 = q1 - q0;
+    let r = p0 - q0;
+    let a = d1.dot(d1);
+    let e = d2.dot(d2);
+    let f = d2.dot(r);
+    let c = d1.dot(r);
+    let b = d1.dot(d2);
+    let den = a * e - b * b;
+    let mut s = if den > 1e-300 {
+        ((b * f - c * e) / den).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let mut t = (b * s + f) / e;
+    if t < 0.0 {
+        t = 0.0;
+        s = (-c / a).clamp(0.0, 1.0);
+    } else if t > 1.0 {
+        t = 1.0;
+        s = ((b - c) / a).clamp(0.0, 1.0);
+    }
+    ((p0 + d1 * s) + (q0 + d2 * t)) * 0.5
+}
+
+#[allow(clippy::too_many_arguments)]
+fn contact_point(
+    a: &ConvexPolyhedron,
+    pa: &Pose,
+    fa: &[Vec3],
+    b: &ConvexPolyhedron,
+    pb: &Pose,
+    fb: &[Vec3],
+    best: &Best,
+) -> Vec3 {
+    match best.feature {
+        Feature::FaceA(f) => face_contact_point(a, pa, f as usize, best.normal, b, pb, fb),
+        Feature::FaceB(g) => face_contact_point(b, pb, g as usize, -best.normal, a, pa, fa),
+        Feature::Edges(ea, eb) => {
+            let e1 = &a.edges[ea as usize];
+            let e2 = &b.edges[eb as usize];
+            segment_midpoint(
+                pa.to_world(a.vertices[e1.a as usize]),
+                pa.to_world(a.vertices[e1.b as usize]),
+                pb.to_world(b.vertices[e2.a as usize]),
+                pb.to_world(b.vertices[e2.b as usize]),
+            )
+        }
+        _ => (pa.x + pb.x) * 0.5,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Quat;
+
+    fn cube() -> ConvexPolyhedron {
+        ConvexPolyhedron::cuboid(Vec3::new(0.5, 0.5, 0.5)).unwrap()
+    }
+
+    #[test]
+    fn stacked_cubes_face_face_overlap_and_point() {
+        let c = cube();
+        let pa = Pose {
+            x: Vec3::ZERO,
+            r: Mat3::IDENTITY,
+            s: 1.0,
+        };
+        let pb = Pose {
+            x: Vec3::new(0.1, 0.0, 0.999),
+            r: Mat3::IDENTITY,
+            s: 1.0,
+        };
+        let mut cache = PlaneCache::default();
+        let g = polyhedron_polyhedron(&c, &pa, &c, &pb, &mut cache).unwrap();
+        assert!((g.overlap - 0.001).abs() < 1e-12);
+        assert!((g.normal - Vec3::new(0.0, 0.0, 1.0)).norm() < 1e-12);
+        // overlap region x ∈ [-0.4, 0.5], y ∈ [-0.5, 0.5] → centroid x = 0.05
+        assert!((g.point - Vec3::new(0.05, 0.0, 0.4995)).norm() < 1e-9);
+        // warm-started evaluation gives the same answer
+        let g2 = polyhedron_polyhedron(&c, &pa, &c, &pb, &mut cache).unwrap();
+        assert_eq!(g, g2);
+    }
+
+    #[test]
+    fn crossed_edges_give_edge_edge_axis() {
+        let c = cube();
+        // A: cube rotated 45° about x, so an edge points up (+z) along x.
+        // B: cube rotated 45° about z then about y... edge pointing down along y.
+        let qa = Quat::from_axis_angle(Vec3::new(1.0, 0.0, 0.0), std::f64::consts::FRAC_PI_4);
+        let qb = Quat::from_axis_angle(Vec3::new(0.0, 1.0, 0.0), std::f64::consts::FRAC_PI_4);
+        let h = 0.5 * 2f64.sqrt();
+        let pa = Pose {
+            x: Vec3::ZERO,
+            r: qa.to_matrix(),
+            s: 1.0,
+        };
+        let pb = Pose {
+            x: Vec3::new(0.0, 0.0, 2.0 * h - 0.01),
+            r: qb.to_matrix(),
+            s: 1.0,
+        };
+        let mut cache = PlaneCache::default();
+        let g = polyhedron_polyhedron(&c, &pa, &c, &pb, &mut cache).unwrap();
+        assert!(matches!(cache.feature, Feature::Edges(_, _)));
+        assert!((g.overlap - 0.01).abs() < 1e-12);
+        assert!((g.normal - Vec3::new(0.0, 0.0, 1.0)).norm() < 1e-12);
+        assert!((g.point - Vec3::new(0.0, 0.0, h - 0.005)).norm() < 1e-12);
+    }
+
+    #[test]
+    fn separated_pair_keeps_a_separating_axis() {
+        let c = cube();
+        let pa = Pose {
+            x: Vec3::ZERO,
+            r: Mat3::IDENTITY,
+            s: 1.0,
+        };
+        let pb = Pose {
+            x: Vec3::new(1.2, 0.3, 0.0),
+            r: Quat::from_axis_angle(Vec3::new(0.3, 0.2, 1.0), 0.4).to_matrix(),
+            s: 1.0,
+        };
+        let mut cache = PlaneCache::default();
+        assert!(polyhedron_polyhedron(&c, &pa, &c, &pb, &mut cache).is_none());
+        let n = cache.normal;
+        assert!(support_max(&c, &pa, n) < support_min(&c, &pb, n));
+    }
+}

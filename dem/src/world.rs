@@ -1,0 +1,1312 @@
+//! The world: bodies, walls, contact table, state, and the step pipeline
+//! (kick–drift → broad phase → narrow phase + contact law per pair → force sum per body → kick).
+//!
+//! Determinism: forces of every pair are computed in parallel into a per-pair buffer; each body
+//! then sums its pairs in a fixed order (pairs where it is first, in list order; pairs where it
+//! is second, in list order; walls, in list order). No float atomics, no order-dependent
+//! reductions (only `max`, which is exact), so results are bit-identical for any thread count.
+
+use crate::body::{BodyId, BodyProps, BodySpec, Motion, PointLoad, ShapeId, Wall};
+use crate::broad_phase::build_candidates;
+use crate::contact_law::{contact_force, release, ContactHistory, ContactTable};
+use crate::error::DemError;
+use crate::integrator::{drift, half_kick, local_damping, world_inertia_mul};
+use crate::math::{Mat3, Quat, Vec3};
+use crate::narrow_phase::{
+    polyhedron_plane, polyhedron_polyhedron, polyhedron_sphere, sphere_plane, sphere_sphere,
+    ContactGeometry, Pose,
+};
+use crate::probes::{AccelerationSample, ContactRecord, Counterpart, Profile};
+use crate::shape::Shape;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// Simulation settings.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SimConfig {
+    /// Time step Δt (s). Checked against `time_step_safety × critical step`.
+    pub time_step: f64,
+    /// Gravity (m/s²).
+    pub gravity: Vec3,
+    /// Cundall local damping coefficient α (−), 0 = off; typically 0.7 for deposition only.
+    pub local_damping: f64,
+    /// Verlet skin (m): pairs within `r_i + r_j + skin` are listed; rebuild when a body has
+    /// moved more than `skin/2`.
+    pub verlet_skin: f64,
+    /// Safety factor on the critical time step (−).
+    pub time_step_safety: f64,
+    /// A body faster than this stops the run with `Unstable` (m/s).
+    pub speed_limit: f64,
+    /// Largest allowed initial overlap as a fraction of the smaller bounding radius (−).
+    pub initial_overlap_limit: f64,
+    /// Bodies with a bounding radius above this (m) are "large" for the broad phase.
+    pub large_body_radius: f64,
+}
+
+impl Default for SimConfig {
+    /// Δt = 1e-5 s (parameters.md §5), g = 9.81 m/s² downwards (−z), no local damping,
+    /// skin 5 mm, safety 0.5, speed limit 50 m/s, initial overlap ≤ 5 % of the radius,
+    /// large bodies above 0.2 m bounding radius.
+    fn default() -> Self {
+        SimConfig {
+            time_step: 1e-5,
+            gravity: Vec3::new(0.0, 0.0, -9.81),
+            local_damping: 0.0,
+            verlet_skin: 0.005,
+            time_step_safety: 0.5,
+            speed_limit: 50.0,
+            initial_overlap_limit: 0.05,
+            large_body_radius: 0.2,
+        }
+    }
+}
+
+/// A pair entry of the Verlet list with its contact history (i < j for body pairs; for wall
+/// pairs `i` is the body and `j` the wall).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PairContact {
+    /// First body.
+    pub i: u32,
+    /// Second body (or wall index).
+    pub j: u32,
+    /// Contact history.
+    pub history: ContactHistory,
+}
+
+/// The complete time-varying state: cloning it and restoring it reproduces the run exactly.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct State {
+    /// Time (s).
+    pub time: f64,
+    /// Steps taken.
+    pub step: u64,
+    /// Centroid positions (m).
+    pub position: Vec<Vec3>,
+    /// Orientations (principal frame → world).
+    pub orientation: Vec<Quat>,
+    /// Velocities (m/s).
+    pub velocity: Vec<Vec3>,
+    /// Angular velocities, world frame (rad/s).
+    pub angular_velocity: Vec<Vec3>,
+    /// Total force at the current configuration (N), used by the next half kick.
+    pub force: Vec<Vec3>,
+    /// Total torque at the current configuration (N·m).
+    pub torque: Vec<Vec3>,
+    /// Body–body Verlet list with histories, sorted by (i, j).
+    pub pairs: Vec<PairContact>,
+    /// Body–wall Verlet list with histories, sorted by (body, wall).
+    pub wall_pairs: Vec<PairContact>,
+    /// Positions at the last list build (m).
+    pub verlet_position: Vec<Vec3>,
+    /// Orientations at the last list build.
+    pub verlet_orientation: Vec<Quat>,
+    /// Whether `force`/`torque` belong to the current configuration.
+    pub forces_valid: bool,
+}
+
+impl State {
+    fn empty() -> Self {
+        State {
+            time: 0.0,
+            step: 0,
+            position: Vec::new(),
+            orientation: Vec::new(),
+            velocity: Vec::new(),
+            angular_velocity: Vec::new(),
+            force: Vec::new(),
+            torque: Vec::new(),
+            pairs: Vec::new(),
+            wall_pairs: Vec::new(),
+            verlet_position: Vec::new(),
+            verlet_orientation: Vec::new(),
+            forces_valid: false,
+        }
+    }
+}
+
+/// Energy budget (J).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Energy {
+    /// Translational kinetic energy `Σ ½ m v²`.
+    pub translational: f64,
+    /// Rotational kinetic energy `Σ ½ ω·Jω`.
+    pub rotational: f64,
+    /// Gravitational potential `−Σ m g·x`.
+    pub gravitational: f64,
+    /// Elastic energy in the contact springs `Σ ½ k_n δ² + ½ k_t |u_t|²`.
+    pub elastic: f64,
+}
+
+impl Energy {
+    /// Kinetic energy (J).
+    pub fn kinetic(&self) -> f64 {
+        self.translational + self.rotational
+    }
+    /// Total mechanical energy (J).
+    pub fn total(&self) -> f64 {
+        self.translational + self.rotational + self.gravitational + self.elastic
+    }
+}
+
+#[derive(Clone, Copy, Default)]
+struct PairOut {
+    force: Vec3,
+    torque_i: Vec3,
+    torque_j: Vec3,
+}
+
+#[derive(Clone, Copy, Default)]
+struct WallOut {
+    force: Vec3,
+    torque: Vec3,
+}
+
+/// Derived, rebuildable data (not part of the state).
+#[derive(Default)]
+struct Scratch {
+    rotation: Vec<Mat3>,
+    pair_out: Vec<PairOut>,
+    wall_out: Vec<WallOut>,
+    geometry: Vec<Option<ContactGeometry>>,
+    wall_geometry: Vec<Option<ContactGeometry>>,
+    first_start: Vec<u32>,
+    second_start: Vec<u32>,
+    second_list: Vec<u32>,
+    wall_start: Vec<u32>,
+    contact_force: Vec<Vec3>,
+    contact_torque: Vec<Vec3>,
+    valid: bool,
+}
+
+/// A DEM world.
+pub struct World {
+    config: SimConfig,
+    contacts: ContactTable,
+    shapes: Vec<Shape>,
+    props: Vec<BodyProps>,
+    walls: Vec<Wall>,
+    loads: Vec<Vec<PointLoad>>,
+    state: State,
+    scratch: Scratch,
+    prepared: bool,
+    needs_rebuild: bool,
+    profiling: bool,
+    profile: Profile,
+    traced: Vec<usize>,
+    trace: Vec<AccelerationSample>,
+}
+
+struct Ctx<'a> {
+    position: &'a [Vec3],
+    velocity: &'a [Vec3],
+    angular_velocity: &'a [Vec3],
+    rotation: &'a [Mat3],
+    props: &'a [BodyProps],
+    shapes: &'a [Shape],
+    walls: &'a [Wall],
+    contacts: &'a ContactTable,
+}
+
+impl Ctx<'_> {
+    #[inline]
+    fn pose(&self, b: usize) -> Pose {
+        Pose {
+            x: self.position[b],
+            r: self.rotation[b],
+            s: self.props[b].scale,
+        }
+    }
+
+    #[inline]
+    fn pair_geometry(&self, i: usize, j: usize, h: &mut ContactHistory) -> Option<ContactGeometry> {
+        let (pi, pj) = (&self.props[i], &self.props[j]);
+        match (
+            &self.shapes[pi.shape as usize],
+            &self.shapes[pj.shape as usize],
+        ) {
+            (Shape::Sphere { .. }, Shape::Sphere { .. }) => {
+                sphere_sphere(self.position[i], pi.radius, self.position[j], pj.radius)
+            }
+            (Shape::Polyhedron(a), Shape::Polyhedron(b)) => {
+                polyhedron_polyhedron(a, &self.pose(i), b, &self.pose(j), &mut h.plane)
+            }
+            (Shape::Polyhedron(a), Shape::Sphere { .. }) => {
+                polyhedron_sphere(a, &self.pose(i), self.position[j], pj.radius)
+            }
+            (Shape::Sphere { .. }, Shape::Polyhedron(b)) => {
+                polyhedron_sphere(b, &self.pose(j), self.position[i], pi.radius).map(|mut g| {
+                    g.normal = -g.normal;
+                    g
+                })
+            }
+        }
+    }
+
+    #[inline]
+    fn pair_law(
+        &self,
+        i: usize,
+        j: usize,
+        g: Option<ContactGeometry>,
+        h: &mut ContactHistory,
+        dt: f64,
+    ) -> PairOut {
+        let Some(g) = g else {
+            release(h);
+            return PairOut::default();
+        };
+        let (pi, pj) = (&self.props[i], &self.props[j]);
+        let ri = g.point - self.position[i];
+        let rj = g.point - self.position[j];
+        let vi = self.velocity[i] + self.angular_velocity[i].cross(ri);
+        let vj = self.velocity[j] + self.angular_velocity[j].cross(rj);
+        let m_eff = 1.0 / (pi.inv_mass + pj.inv_mass);
+        let params = self
+            .contacts
+            .get(pi.material as usize, pj.material as usize);
+        let f = contact_force(params, g.normal, g.overlap, vj - vi, m_eff, dt, h);
+        h.point = g.point;
+        h.plane.normal = g.normal;
+        PairOut {
+            force: f,
+            torque_i: ri.cross(-f),
+            torque_j: rj.cross(f),
+        }
+    }
+
+    #[inline]
+    fn wall_geometry(&self, b: usize, w: usize) -> Option<ContactGeometry> {
+        let p = &self.props[b];
+        let wall = &self.walls[w];
+        match &self.shapes[p.shape as usize] {
+            Shape::Sphere { .. } => {
+                sphere_plane(self.position[b], p.radius, wall.point, wall.normal)
+            }
+            Shape::Polyhedron(poly) => {
+                polyhedron_plane(poly, &self.pose(b), wall.point, wall.normal)
+            }
+        }
+    }
+
+    #[inline]
+    fn wall_law(
+        &self,
+        b: usize,
+        w: usize,
+        g: Option<ContactGeometry>,
+        h: &mut ContactHistory,
+        dt: f64,
+    ) -> WallOut {
+        let Some(g) = g else {
+            release(h);
+            return WallOut::default();
+        };
+        let p = &self.props[b];
+        let r = g.point - self.position[b];
+        let vb = self.velocity[b] + self.angular_velocity[b].cross(r);
+        let params = self
+            .contacts
+            .get(p.material as usize, self.walls[w].material);
+        // wall is the second body (at rest): relative velocity of wall w.r.t. body is −vb
+        let f = contact_force(params, g.normal, g.overlap, -vb, p.mass, dt, h);
+        h.point = g.point;
+        h.plane.normal = g.normal;
+        WallOut {
+            force: -f,
+            torque: r.cross(-f),
+        }
+    }
+}
+
+impl World {
+    /// An empty world. Errors on non-physical settings or contact parameters.
+    pub fn new(config: SimConfig, contacts: ContactTable) -> Result<Self, DemError> {
+        let check = |name: &'static str, v: f64, ok: bool, reason: &'static str| {
+            if ok && v.is_finite() {
+                Ok(())
+            } else {
+                Err(DemError::InvalidParameter {
+                    name,
+                    value: v,
+                    reason,
+                })
+            }
+        };
+        check(
+            "time_step",
+            config.time_step,
+            config.time_step > 0.0,
+            "must be > 0",
+        )?;
+        check(
+            "verlet_skin",
+            config.verlet_skin,
+            config.verlet_skin > 0.0,
+            "must be > 0",
+        )?;
+        check(
+            "local_damping",
+            config.local_damping,
+            (0.0..1.0).contains(&config.local_damping),
+            "must be in [0, 1)",
+        )?;
+        check(
+            "time_step_safety",
+            config.time_step_safety,
+            config.time_step_safety > 0.0 && config.time_step_safety <= 1.0,
+            "must be in (0, 1]",
+        )?;
+        for p in contacts.all() {
+            check(
+                "normal_stiffness",
+                p.normal_stiffness,
+                p.normal_stiffness > 0.0,
+                "must be > 0",
+            )?;
+            check(
+                "shear_stiffness",
+                p.shear_stiffness,
+                p.shear_stiffness >= 0.0,
+                "must be ≥ 0",
+            )?;
+            check("friction", p.friction, p.friction >= 0.0, "must be ≥ 0")?;
+            check(
+                "damping_ratio",
+                p.damping_ratio,
+                (0.0..1.0).contains(&p.damping_ratio),
+                "must be in [0, 1)",
+            )?;
+        }
+        Ok(World {
+            config,
+            contacts,
+            shapes: Vec::new(),
+            props: Vec::new(),
+            walls: Vec::new(),
+            loads: Vec::new(),
+            state: State::empty(),
+            scratch: Scratch::default(),
+            prepared: false,
+            needs_rebuild: true,
+            profiling: false,
+            profile: Profile::default(),
+            traced: Vec::new(),
+            trace: Vec::new(),
+        })
+    }
+
+    /// Adds a shape to the library.
+    pub fn add_shape(&mut self, shape: Shape) -> ShapeId {
+        self.shapes.push(shape);
+        self.shapes.len() - 1
+    }
+
+    /// Shape library.
+    pub fn shapes(&self) -> &[Shape] {
+        &self.shapes
+    }
+
+    /// Adds a body. Errors on an unknown shape or material, or invalid mass properties.
+    pub fn add_body(&mut self, spec: BodySpec) -> Result<BodyId, DemError> {
+        let id = self.props.len();
+        let shape = self.shapes.get(spec.shape).ok_or(DemError::UnknownIndex {
+            what: "shape",
+            index: spec.shape,
+        })?;
+        if spec.material >= self.contacts.materials() {
+            return Err(DemError::UnknownIndex {
+                what: "material",
+                index: spec.material,
+            });
+        }
+        let s = spec.scale;
+        if !(s > 0.0 && s.is_finite()) {
+            return Err(DemError::InvalidParameter {
+                name: "scale",
+                value: s,
+                reason: "must be > 0",
+            });
+        }
+        let (mass, inertia) = match spec.mass_override {
+            Some(mi) => mi,
+            None => (
+                spec.density * shape.volume() * s.powi(3),
+                shape.principal_inertia() * (spec.density * s.powi(5)),
+            ),
+        };
+        let ok = |x: f64| x > 0.0 && x.is_finite();
+        if !(ok(mass) && ok(inertia.x) && ok(inertia.y) && ok(inertia.z)) {
+            return Err(DemError::InvalidMass {
+                body: id,
+                mass,
+                inertia: inertia.to_array(),
+            });
+        }
+        let (is_poly, input_rotation) = match shape {
+            Shape::Sphere { .. } => (false, Quat::IDENTITY),
+            Shape::Polyhedron(p) => (true, p.input_rotation),
+        };
+        let dynamic = matches!(spec.motion, Motion::Dynamic);
+        let radius = shape.bounding_radius() * s;
+        self.props.push(BodyProps {
+            shape: spec.shape as u32,
+            is_polyhedron: is_poly,
+            scale: s,
+            radius,
+            mass,
+            inv_mass: if dynamic { 1.0 / mass } else { 0.0 },
+            inertia,
+            inv_inertia: if dynamic {
+                Vec3::new(1.0 / inertia.x, 1.0 / inertia.y, 1.0 / inertia.z)
+            } else {
+                Vec3::ZERO
+            },
+            material: spec.material as u32,
+            motion: spec.motion,
+            locked_translation: spec.locked_translation,
+            locked_rotation: spec.locked_rotation,
+            large: radius > self.config.large_body_radius,
+            input_rotation,
+        });
+        let q = spec.orientation.mul(input_rotation).normalized();
+        let st = &mut self.state;
+        st.position.push(spec.position);
+        st.orientation.push(q);
+        let (v, w) = match spec.motion {
+            Motion::Dynamic => (spec.velocity, spec.angular_velocity),
+            Motion::Fixed => (Vec3::ZERO, Vec3::ZERO),
+            Motion::Prescribed {
+                velocity,
+                angular_velocity,
+            } => (velocity, angular_velocity),
+        };
+        st.velocity.push(v);
+        st.angular_velocity.push(w);
+        st.force.push(Vec3::ZERO);
+        st.torque.push(Vec3::ZERO);
+        st.verlet_position.push(spec.position);
+        st.verlet_orientation.push(q);
+        self.loads.push(Vec::new());
+        self.prepared = false;
+        self.needs_rebuild = true;
+        self.scratch.valid = false;
+        Ok(id)
+    }
+
+    /// Adds a rigid plane wall; returns its index.
+    pub fn add_wall(&mut self, wall: Wall) -> Result<usize, DemError> {
+        if wall.material >= self.contacts.materials() {
+            return Err(DemError::UnknownIndex {
+                what: "material",
+                index: wall.material,
+            });
+        }
+        self.walls.push(wall);
+        self.prepared = false;
+        self.needs_rebuild = true;
+        Ok(self.walls.len() - 1)
+    }
+
+    /// Walls.
+    pub fn walls(&self) -> &[Wall] {
+        &self.walls
+    }
+
+    /// Replaces the point loads on a body (e.g. the rail-seat forces on the crosstie).
+    pub fn set_point_loads(&mut self, body: BodyId, loads: &[PointLoad]) -> Result<(), DemError> {
+        let p = self.props.get(body).ok_or(DemError::UnknownIndex {
+            what: "body",
+            index: body,
+        })?;
+        let qi = p.input_rotation.conjugate();
+        // store the application point in the principal frame
+        self.loads[body] = loads
+            .iter()
+            .map(|l| PointLoad {
+                point: qi.rotate(l.point),
+                force: l.force,
+            })
+            .collect();
+        Ok(())
+    }
+
+    /// Changes how a body moves (e.g. hold the crosstie fixed while settling, then free it).
+    pub fn set_motion(&mut self, body: BodyId, motion: Motion) -> Result<(), DemError> {
+        let p = self.props.get_mut(body).ok_or(DemError::UnknownIndex {
+            what: "body",
+            index: body,
+        })?;
+        p.motion = motion;
+        let dynamic = matches!(motion, Motion::Dynamic);
+        p.inv_mass = if dynamic { 1.0 / p.mass } else { 0.0 };
+        p.inv_inertia = if dynamic {
+            Vec3::new(1.0 / p.inertia.x, 1.0 / p.inertia.y, 1.0 / p.inertia.z)
+        } else {
+            Vec3::ZERO
+        };
+        match motion {
+            Motion::Fixed => {
+                self.state.velocity[body] = Vec3::ZERO;
+                self.state.angular_velocity[body] = Vec3::ZERO;
+            }
+            Motion::Prescribed {
+                velocity,
+                angular_velocity,
+            } => {
+                self.state.velocity[body] = velocity;
+                self.state.angular_velocity[body] = angular_velocity;
+            }
+            Motion::Dynamic => {}
+        }
+        self.needs_rebuild = true;
+        Ok(())
+    }
+
+    /// Locks translation / rotation along world axes for a body (e.g. a tie moving vertically).
+    pub fn set_locks(
+        &mut self,
+        body: BodyId,
+        translation: [bool; 3],
+        rotation: [bool; 3],
+    ) -> Result<(), DemError> {
+        let p = self.props.get_mut(body).ok_or(DemError::UnknownIndex {
+            what: "body",
+            index: body,
+        })?;
+        p.locked_translation = translation;
+        p.locked_rotation = rotation;
+        Ok(())
+    }
+
+    /// Settings.
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+
+    /// Sets the time step (s); refused when above the stable limit.
+    pub fn set_time_step(&mut self, dt: f64) -> Result<(), DemError> {
+        let old = self.config.time_step;
+        self.config.time_step = dt;
+        if let Err(e) = self.check_time_step() {
+            self.config.time_step = old;
+            return Err(e);
+        }
+        Ok(())
+    }
+
+    /// Sets the Cundall local damping coefficient (0 = off).
+    pub fn set_local_damping(&mut self, alpha: f64) -> Result<(), DemError> {
+        if !(0.0..1.0).contains(&alpha) {
+            return Err(DemError::InvalidParameter {
+                name: "local_damping",
+                value: alpha,
+                reason: "must be in [0, 1)",
+            });
+        }
+        self.config.local_damping = alpha;
+        Ok(())
+    }
+
+    /// Sets gravity (m/s²).
+    pub fn set_gravity(&mut self, g: Vec3) {
+        self.config.gravity = g;
+    }
+
+    /// Contact table (read).
+    pub fn contact_table(&self) -> &ContactTable {
+        &self.contacts
+    }
+
+    /// Replaces the contact table (same number of materials).
+    pub fn set_contact_table(&mut self, table: ContactTable) -> Result<(), DemError> {
+        if table.materials() != self.contacts.materials() {
+            return Err(DemError::InvalidParameter {
+                name: "materials",
+                value: table.materials() as f64,
+                reason: "must equal the current number of materials",
+            });
+        }
+        self.contacts = table;
+        self.prepared = false;
+        Ok(())
+    }
+
+    /// Number of bodies.
+    pub fn body_count(&self) -> usize {
+        self.props.len()
+    }
+
+    /// Constant data of a body.
+    pub fn body(&self, b: BodyId) -> &BodyProps {
+        &self.props[b]
+    }
+
+    /// Time (s).
+    pub fn time(&self) -> f64 {
+        self.state.time
+    }
+
+    /// Centroid position (m).
+    pub fn position(&self, b: BodyId) -> Vec3 {
+        self.state.position[b]
+    }
+
+    /// Velocity (m/s).
+    pub fn velocity(&self, b: BodyId) -> Vec3 {
+        self.state.velocity[b]
+    }
+
+    /// Angular velocity (rad/s, world).
+    pub fn angular_velocity(&self, b: BodyId) -> Vec3 {
+        self.state.angular_velocity[b]
+    }
+
+    /// Orientation of the body's input frame (the frame its shape was given in).
+    pub fn orientation(&self, b: BodyId) -> Quat {
+        self.state.orientation[b]
+            .mul(self.props[b].input_rotation.conjugate())
+            .normalized()
+    }
+
+    /// Sum of contact forces on a body at the last force evaluation (N).
+    pub fn contact_force(&self, b: BodyId) -> Vec3 {
+        self.scratch
+            .contact_force
+            .get(b)
+            .copied()
+            .unwrap_or(Vec3::ZERO)
+    }
+
+    /// Sum of contact torques about the centroid at the last force evaluation (N·m).
+    pub fn contact_torque(&self, b: BodyId) -> Vec3 {
+        self.scratch
+            .contact_torque
+            .get(b)
+            .copied()
+            .unwrap_or(Vec3::ZERO)
+    }
+
+    /// The state (read).
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    /// A copy of the state for rollback.
+    pub fn clone_state(&self) -> State {
+        self.state.clone()
+    }
+
+    /// Restores a state taken from this world (or an identical one); the run continues exactly.
+    pub fn restore(&mut self, state: State) -> Result<(), DemError> {
+        let n = self.props.len();
+        let bad = [
+            state.position.len(),
+            state.orientation.len(),
+            state.velocity.len(),
+            state.angular_velocity.len(),
+            state.force.len(),
+            state.torque.len(),
+            state.verlet_position.len(),
+            state.verlet_orientation.len(),
+        ]
+        .into_iter()
+        .find(|&l| l != n);
+        if let Some(l) = bad {
+            return Err(DemError::StateMismatch {
+                state_bodies: l,
+                world_bodies: n,
+            });
+        }
+        self.state = state;
+        self.needs_rebuild = false;
+        self.scratch.valid = false;
+        if self.state.forces_valid {
+            self.prepared = true;
+            self.refresh_rotations();
+            self.build_sum_index();
+        } else {
+            self.prepared = false;
+        }
+        Ok(())
+    }
+
+    /// Turns on the split narrow-phase / contact-law timing (results are unchanged).
+    pub fn set_profiling(&mut self, on: bool) {
+        self.profiling = on;
+    }
+
+    /// Accumulated stage timings.
+    pub fn profile(&self) -> &Profile {
+        &self.profile
+    }
+
+    /// Clears the stage timings.
+    pub fn reset_profile(&mut self) {
+        self.profile = Profile::default();
+    }
+
+    /// Records the acceleration of these bodies at every step from now on (empty = off).
+    pub fn trace_accelerations(&mut self, bodies: &[BodyId]) {
+        self.traced = bodies.to_vec();
+    }
+
+    /// Recorded acceleration samples.
+    pub fn acceleration_trace(&self) -> &[AccelerationSample] {
+        &self.trace
+    }
+
+    /// Takes the recorded acceleration samples out.
+    pub fn take_acceleration_trace(&mut self) -> Vec<AccelerationSample> {
+        std::mem::take(&mut self.trace)
+    }
+
+    /// Critical time step and the body that sets it:
+    /// `Δt_c = 2/ω_max`, `ω² = max(2 k/m, 2 k r²/J_min)` with `k` the largest stiffness of the
+    /// table (N/m), `m` (kg), `r` the bounding radius (m), `J_min` the smallest principal moment.
+    /// The factor 2 covers a contact with an equal partner (reduced mass m/2).
+    pub fn critical_time_step(&self) -> (f64, BodyId) {
+        let k = self
+            .contacts
+            .all()
+            .iter()
+            .map(|p| p.normal_stiffness.max(p.shear_stiffness))
+            .fold(0.0, f64::max);
+        let mut best = (f64::INFINITY, 0);
+        for (b, p) in self.props.iter().enumerate() {
+            if !p.is_dynamic() {
+                continue;
+            }
+            let jmin = p.inertia.x.min(p.inertia.y).min(p.inertia.z);
+            let w2 = (2.0 * k / p.mass).max(2.0 * k * p.radius * p.radius / jmin);
+            let dt = 2.0 / w2.sqrt();
+            if dt < best.0 {
+                best = (dt, b);
+            }
+        }
+        best
+    }
+
+    fn check_time_step(&self) -> Result<(), DemError> {
+        let (crit, body) = self.critical_time_step();
+        let limit = crit * self.config.time_step_safety;
+        if !(self.config.time_step > 0.0) || self.config.time_step > limit {
+            return Err(DemError::TimeStepTooLarge {
+                requested: self.config.time_step,
+                limit,
+                critical: crit,
+                body,
+                safety: self.config.time_step_safety,
+            });
+        }
+        Ok(())
+    }
+
+    fn refresh_rotations(&mut self) {
+        let n = self.props.len();
+        self.scratch.rotation.resize(n, Mat3::IDENTITY);
+        self.scratch
+            .rotation
+            .par_iter_mut()
+            .zip(self.state.orientation.par_iter())
+            .for_each(|(r, q)| *r = q.to_matrix());
+    }
+
+    /// Rebuilds the Verlet lists, carrying the history of pairs that stay listed.
+    fn rebuild(&mut self) {
+        let c = build_candidates(
+            &self.state.position,
+            &self.scratch.rotation,
+            &self.props,
+            &self.shapes,
+            &self.walls,
+            self.config.verlet_skin,
+        );
+        self.state.pairs = merge_history(&self.state.pairs, &c.pairs);
+        self.state.wall_pairs = merge_history(&self.state.wall_pairs, &c.wall_pairs);
+        self.state
+            .verlet_position
+            .copy_from_slice(&self.state.position);
+        self.state
+            .verlet_orientation
+            .copy_from_slice(&self.state.orientation);
+        self.needs_rebuild = false;
+        self.profile.rebuilds += 1;
+        self.build_sum_index();
+    }
+
+    /// Per-body index of the pairs it takes part in (fixed summation order).
+    fn build_sum_index(&mut self) {
+        let n = self.props.len();
+        let s = &mut self.scratch;
+        s.first_start.clear();
+        s.first_start.resize(n + 1, 0);
+        s.second_start.clear();
+        s.second_start.resize(n + 1, 0);
+        s.wall_start.clear();
+        s.wall_start.resize(n + 1, 0);
+        for p in &self.state.pairs {
+            s.first_start[p.i as usize + 1] += 1;
+            s.second_start[p.j as usize + 1] += 1;
+        }
+        for p in &self.state.wall_pairs {
+            s.wall_start[p.i as usize + 1] += 1;
+        }
+        for b in 0..n {
+            s.first_start[b + 1] += s.first_start[b];
+            s.second_start[b + 1] += s.second_start[b];
+            s.wall_start[b + 1] += s.wall_start[b];
+        }
+        s.second_list.clear();
+        s.second_list.resize(self.state.pairs.len(), 0);
+        let mut fill = s.second_start.clone();
+        for (k, p) in self.state.pairs.iter().enumerate() {
+            let j = p.j as usize;
+            s.second_list[fill[j] as usize] = k as u32;
+            fill[j] += 1;
+        }
+        s.pair_out
+            .resize(self.state.pairs.len(), PairOut::default());
+        s.wall_out
+            .resize(self.state.wall_pairs.len(), WallOut::default());
+        s.contact_force.resize(n, Vec3::ZERO);
+        s.contact_torque.resize(n, Vec3::ZERO);
+        s.valid = true;
+    }
+
+    fn prepare(&mut self) -> Result<(), DemError> {
+        if self.prepared {
+            return Ok(());
+        }
+        self.check_time_step()?;
+        self.refresh_rotations();
+        self.rebuild();
+        if self.state.forces_valid {
+            // bodies were added to a running world: recompute forces without time passing
+        }
+        self.compute_forces(0.0)?;
+        self.check_initial_overlaps()?;
+        self.state.forces_valid = true;
+        self.prepared = true;
+        Ok(())
+    }
+
+    fn check_initial_overlaps(&self) -> Result<(), DemError> {
+        let f = self.config.initial_overlap_limit;
+        for p in &self.state.pairs {
+            let (i, j) = (p.i as usize, p.j as usize);
+            let limit = f * self.props[i].radius.min(self.props[j].radius);
+            if p.history.overlap > limit {
+                return Err(DemError::InitialOverlap {
+                    body_a: i,
+                    body_b: j,
+                    overlap: p.history.overlap,
+                    limit,
+                });
+            }
+        }
+        for p in &self.state.wall_pairs {
+            let b = p.i as usize;
+            let limit = f * self.props[b].radius;
+            if p.history.overlap > limit {
+                return Err(DemError::InitialWallOverlap {
+                    body: b,
+                    wall: p.j as usize,
+                    overlap: p.history.overlap,
+                    limit,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Pair forces, wall forces and per-body sums at the current configuration.
+    /// `dt_shear` is the time over which tangential springs are incremented (0 at preparation).
+    fn compute_forces(&mut self, dt_shear: f64) -> Result<(), DemError> {
+        if !self.scratch.valid {
+            self.build_sum_index();
+        }
+        let t0 = Instant::now();
+        let State {
+            position,
+            velocity,
+            angular_velocity,
+            pairs,
+            wall_pairs,
+            force,
+            torque,
+            ..
+        } = &mut self.state;
+        let Scratch {
+            rotation,
+            pair_out,
+            wall_out,
+            geometry,
+            wall_geometry,
+            first_start,
+            second_start,
+            second_list,
+            wall_start,
+            contact_force,
+            contact_torque,
+            ..
+        } = &mut self.scratch;
+        let ctx = Ctx {
+            position,
+            velocity,
+            angular_velocity,
+            rotation,
+            props: &self.props,
+            shapes: &self.shapes,
+            walls: &self.walls,
+            contacts: &self.contacts,
+        };
+        if self.profiling {
+            geometry.resize(pairs.len(), None);
+            wall_geometry.resize(wall_pairs.len(), None);
+            pairs
+                .par_iter_mut()
+                .zip(geometry.par_iter_mut())
+                .for_each(|(p, g)| {
+                    *g = ctx.pair_geometry(p.i as usize, p.j as usize, &mut p.history)
+                });
+            wall_pairs
+                .par_iter_mut()
+                .zip(wall_geometry.par_iter_mut())
+                .for_each(|(p, g)| *g = ctx.wall_geometry(p.i as usize, p.j as usize));
+            let t1 = Instant::now();
+            pairs
+                .par_iter_mut()
+                .zip(pair_out.par_iter_mut())
+                .zip(geometry.par_iter())
+                .for_each(|((p, out), g)| {
+                    *out = ctx.pair_law(p.i as usize, p.j as usize, *g, &mut p.history, dt_shear)
+                });
+            wall_pairs
+                .par_iter_mut()
+                .zip(wall_out.par_iter_mut())
+                .zip(wall_geometry.par_iter())
+                .for_each(|((p, out), g)| {
+                    *out = ctx.wall_law(p.i as usize, p.j as usize, *g, &mut p.history, dt_shear)
+                });
+            let t2 = Instant::now();
+            self.profile.narrow_phase += (t1 - t0).as_secs_f64();
+            self.profile.contact_law += (t2 - t1).as_secs_f64();
+        } else {
+            pairs
+                .par_iter_mut()
+                .zip(pair_out.par_iter_mut())
+                .for_each(|(p, out)| {
+                    let (i, j) = (p.i as usize, p.j as usize);
+                    let g = ctx.pair_geometry(i, j, &mut p.history);
+                    *out = ctx.pair_law(i, j, g, &mut p.history, dt_shear);
+                });
+            wall_pairs
+                .par_iter_mut()
+                .zip(wall_out.par_iter_mut())
+                .for_each(|(p, out)| {
+                    let (b, w) = (p.i as usize, p.j as usize);
+                    let g = ctx.wall_geometry(b, w);
+                    *out = ctx.wall_law(b, w, g, &mut p.history, dt_shear);
+                });
+            // without split timing the fused pass is booked as narrow phase + law together
+            self.profile.narrow_phase += t0.elapsed().as_secs_f64();
+        }
+        let t3 = Instant::now();
+        let gravity = self.config.gravity;
+        let alpha = self.config.local_damping;
+        let loads = &self.loads;
+        let pair_out = &*pair_out;
+        let wall_out = &*wall_out;
+        let first_start = &*first_start;
+        let second_start = &*second_start;
+        let second_list = &*second_list;
+        let wall_start = &*wall_start;
+        let rotation = &*rotation;
+        let props = &self.props;
+        let bad = force
+            .par_iter_mut()
+            .zip(torque.par_iter_mut())
+            .zip(contact_force.par_iter_mut())
+            .zip(contact_torque.par_iter_mut())
+            .enumerate()
+            .map(|(b, (((f_out, t_out), cf), ct))| {
+                let mut f = Vec3::ZERO;
+                let mut t = Vec3::ZERO;
+                for o in &pair_out[first_start[b] as usize..first_start[b + 1] as usize] {
+                    f -= o.force;
+                    t += o.torque_i;
+                }
+                for &k in &second_list[second_start[b] as usize..second_start[b + 1] as usize] {
+                    let o = &pair_out[k as usize];
+                    f += o.force;
+                    t += o.torque_j;
+                }
+                for o in &wall_out[wall_start[b] as usize..wall_start[b + 1] as usize] {
+                    f += o.force;
+                    t += o.torque;
+                }
+                *cf = f;
+                *ct = t;
+                let p = &props[b];
+                if p.is_dynamic() {
+                    f += gravity * p.mass;
+                    for l in &loads[b] {
+                        f += l.force;
+                        t += rotation[b].mul_vec(l.point).cross(l.force);
+                    }
+                    if alpha > 0.0 {
+                        f = local_damping(f, velocity[b], alpha);
+                        t = local_damping(t, angular_velocity[b], alpha);
+                    }
+                }
+                *f_out = f;
+                *t_out = t;
+                if f.is_finite() && t.is_finite() {
+                    usize::MAX
+                } else {
+                    b
+                }
+            })
+            .min()
+            .unwrap_or(usize::MAX);
+        self.profile.force_sum += t3.elapsed().as_secs_f64();
+        if bad != usize::MAX {
+            return Err(DemError::NonFiniteForce {
+                body: bad,
+                time: self.state.time,
+                step: self.state.step,
+            });
+        }
+        Ok(())
+    }
+
+    /// Advances one time step.
+    pub fn step(&mut self) -> Result<(), DemError> {
+        self.prepare()?;
+        let dt = self.config.time_step;
+        let h = 0.5 * dt;
+        let t0 = Instant::now();
+        {
+            let State {
+                position,
+                orientation,
+                velocity,
+                angular_velocity,
+                force,
+                torque,
+                ..
+            } = &mut self.state;
+            let props = &self.props;
+            position
+                .par_iter_mut()
+                .zip(orientation.par_iter_mut())
+                .zip(velocity.par_iter_mut())
+                .zip(angular_velocity.par_iter_mut())
+                .zip(self.scratch.rotation.par_iter_mut())
+                .enumerate()
+                .for_each(|(b, ((((x, q), v), w), r))| {
+                    let p = &props[b];
+                    half_kick(p, r, force[b], torque[b], h, v, w);
+                    drift(p, dt, x, q, r, *v, w);
+                });
+        }
+        self.state.time += dt;
+        self.state.step += 1;
+        let t1 = Instant::now();
+        self.profile.integration += (t1 - t0).as_secs_f64();
+        // broad phase: rebuild only when some body moved more than skin/2
+        let half_skin = 0.5 * self.config.verlet_skin;
+        let moved = {
+            let st = &self.state;
+            let props = &self.props;
+            (0..props.len())
+                .into_par_iter()
+                .map(|b| {
+                    let p = &props[b];
+                    let mut d = (st.position[b] - st.verlet_position[b]).norm();
+                    if p.large {
+                        let dq = st.orientation[b].mul(st.verlet_orientation[b].conjugate());
+                        d += dq.angle() * p.radius;
+                    }
+                    d
+                })
+                .reduce(|| 0.0, f64::max)
+        };
+        if self.needs_rebuild || moved > half_skin {
+            self.rebuild();
+        }
+        self.profile.broad_phase += t1.elapsed().as_secs_f64();
+        self.compute_forces(dt)?;
+        let t2 = Instant::now();
+        {
+            let State {
+                velocity,
+                angular_velocity,
+                force,
+                torque,
+                ..
+            } = &mut self.state;
+            let props = &self.props;
+            let rotation = &self.scratch.rotation;
+            velocity
+                .par_iter_mut()
+                .zip(angular_velocity.par_iter_mut())
+                .enumerate()
+                .for_each(|(b, (v, w))| {
+                    half_kick(&props[b], &rotation[b], force[b], torque[b], h, v, w);
+                });
+        }
+        let vmax2 = self
+            .state
+            .velocity
+            .par_iter()
+            .map(|v| v.norm_squared())
+            .reduce(|| 0.0, f64::max);
+        self.profile.integration += t2.elapsed().as_secs_f64();
+        self.profile.steps += 1;
+        if !(vmax2 <= self.config.speed_limit * self.config.speed_limit) {
+            let (body, speed) = self
+                .state
+                .velocity
+                .iter()
+                .enumerate()
+                .map(|(b, v)| (b, v.norm()))
+                .fold((0, -1.0), |a, x| if !(x.1 <= a.1) { x } else { a });
+            return Err(DemError::Unstable {
+                body,
+                speed,
+                limit: self.config.speed_limit,
+                kinetic_energy: self.energy().kinetic(),
+                time: self.state.time,
+                step: self.state.step,
+            });
+        }
+        if !self.traced.is_empty() {
+            for &b in &self.traced {
+                if b < self.props.len() {
+                    self.trace.push(AccelerationSample {
+                        time: self.state.time,
+                        body: b,
+                        acceleration: self.state.force[b] * self.props[b].inv_mass,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Advances `n` steps.
+    pub fn run(&mut self, n: u64) -> Result<(), DemError> {
+        for _ in 0..n {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    /// Computes forces at the current configuration without advancing (e.g. after building a
+    /// scene, to read contact forces before the first step).
+    pub fn initialize(&mut self) -> Result<(), DemError> {
+        self.prepare()
+    }
+
+    /// Energy budget (J); gravitational potential relative to the origin.
+    pub fn energy(&self) -> Energy {
+        let mut e = Energy::default();
+        let st = &self.state;
+        for (b, p) in self.props.iter().enumerate() {
+            if !p.is_dynamic() {
+                continue;
+            }
+            let v = st.velocity[b];
+            let w = st.angular_velocity[b];
+            e.translational += 0.5 * p.mass * v.norm_squared();
+            let r = st.orientation[b].to_matrix();
+            e.rotational += 0.5 * w.dot(world_inertia_mul(&r, p.inertia, w));
+            e.gravitational -= p.mass * self.config.gravity.dot(st.position[b]);
+        }
+        for pc in &st.pairs {
+            let pr = self.contacts.get(
+                self.props[pc.i as usize].material as usize,
+                self.props[pc.j as usize].material as usize,
+            );
+            e.elastic += 0.5 * pr.normal_stiffness * pc.history.overlap.powi(2)
+                + 0.5 * pr.shear_stiffness * pc.history.shear.norm_squared();
+        }
+        for pc in &st.wall_pairs {
+            let pr = self.contacts.get(
+                self.props[pc.i as usize].material as usize,
+                self.walls[pc.j as usize].material,
+            );
+            e.elastic += 0.5 * pr.normal_stiffness * pc.history.overlap.powi(2)
+                + 0.5 * pr.shear_stiffness * pc.history.shear.norm_squared();
+        }
+        e
+    }
+
+    /// Active contacts with normals, points and forces (built on request).
+    pub fn contacts(&self) -> Vec<ContactRecord> {
+        let mut out = Vec::new();
+        let s = &self.scratch;
+        for (k, pc) in self.state.pairs.iter().enumerate() {
+            if pc.history.overlap > 0.0 {
+                let n = pc.history.plane.normal;
+                let f = s.pair_out.get(k).map(|o| o.force).unwrap_or(Vec3::ZERO);
+                out.push(ContactRecord {
+                    body: pc.i as usize,
+                    other: Counterpart::Body(pc.j as usize),
+                    normal: n,
+                    point: pc.history.point,
+                    overlap: pc.history.overlap,
+                    normal_force: pc.history.normal_force,
+                    tangential_force: f - n * f.dot(n),
+                });
+            }
+        }
+        for (k, pc) in self.state.wall_pairs.iter().enumerate() {
+            if pc.history.overlap > 0.0 {
+                let n = pc.history.plane.normal;
+                let f = s.wall_out.get(k).map(|o| -o.force).unwrap_or(Vec3::ZERO);
+                out.push(ContactRecord {
+                    body: pc.i as usize,
+                    other: Counterpart::Wall(pc.j as usize),
+                    normal: n,
+                    point: pc.history.point,
+                    overlap: pc.history.overlap,
+                    normal_force: pc.history.normal_force,
+                    tangential_force: f - n * f.dot(n),
+                });
+            }
+        }
+        out
+    }
+
+    /// Number of listed pairs and of touching contacts (body–body, body–wall).
+    pub fn contact_counts(&self) -> (usize, usize, usize, usize) {
+        let touching = |v: &[PairContact]| v.iter().filter(|p| p.history.overlap > 0.0).count();
+        (
+            self.state.pairs.len(),
+            touching(&self.state.pairs),
+            self.state.wall_pairs.len(),
+            touching(&self.state.wall_pairs),
+        )
+    }
+}
+
+/// New sorted list `keys` with the history of entries already in `old` (two-pointer merge).
+fn merge_history(old: &[PairContact], keys: &[(u32, u32)]) -> Vec<PairContact> {
+    let mut out = Vec::with_capacity(keys.len());
+    let mut k = 0;
+    for &(i, j) in keys {
+        while k < old.len() && (old[k].i, old[k].j) < (i, j) {
+            k += 1;
+        }
+        let history = if k < old.len() && old[k].i == i && old[k].j == j {
+            old[k].history
+        } else {
+            ContactHistory::default()
+        };
+        out.push(PairContact { i, j, history });
+    }
+    out
+}
