@@ -22,6 +22,41 @@ pub fn count_downward_peaks(signal: &[f64], fraction: f64) -> usize {
     n
 }
 
+/// Downward peaks of `signal` by topographic prominence (as scipy.signal.find_peaks on −signal):
+/// the local minima whose prominence — the rise to the lower of the two highest points reached
+/// before the signal falls below the minimum again on either side — is at least `min_prominence`.
+/// Returns (index, value, prominence) for each.
+pub fn downward_peaks(signal: &[f64], min_prominence: f64) -> Vec<(usize, f64, f64)> {
+    let n = signal.len();
+    let mut out = Vec::new();
+    for i in 1..n.saturating_sub(1) {
+        let s = signal[i];
+        // A plateau counts once, at its first sample.
+        if !(s < signal[i - 1] && s <= signal[i + 1]) {
+            continue;
+        }
+        let mut left = s;
+        for &q in signal[..i].iter().rev() {
+            if q < s {
+                break;
+            }
+            left = left.max(q);
+        }
+        let mut right = s;
+        for &q in &signal[i + 1..] {
+            if q < s {
+                break;
+            }
+            right = right.max(q);
+        }
+        let prominence = left.min(right) - s;
+        if prominence >= min_prominence {
+            out.push((i, s, prominence));
+        }
+    }
+    out
+}
+
 /// Amplitude spectrum |X(f)|·2/N of `signal` sampled at `dt` (s), mean removed, at frequencies `freqs` (Hz).
 pub fn amplitude_spectrum(signal: &[f64], dt: f64, freqs: &[f64]) -> Vec<f64> {
     let n = signal.len() as f64;
@@ -57,6 +92,14 @@ mod tests {
     fn counts_separate_dips_once_each() {
         let s = [0.0, -1.0, -0.9, -0.2, -1.0, 0.0, -0.8, 0.0];
         assert_eq!(count_downward_peaks(&s, 0.5), 3);
+    }
+
+    #[test]
+    fn prominence_ignores_ripples_and_keeps_real_dips() {
+        let s = [0.0, -1.0, -0.98, -0.99, -0.2, -0.7, 0.0];
+        let p = downward_peaks(&s, 0.1);
+        assert_eq!(p.iter().map(|q| q.0).collect::<Vec<_>>(), vec![1, 5]);
+        assert!((p[0].2 - 1.0).abs() < 1e-12 && (p[1].2 - 0.5).abs() < 1e-12);
     }
 
     #[test]

@@ -60,9 +60,10 @@ mod tests {
     #[test]
     fn second_order_convergence_on_a_harmonic_oscillator() {
         let omega = 2.0 * std::f64::consts::PI;
+        // At t = 0.37 (not a whole period, where errors cancel to higher order).
         let err = |n: usize| {
-            let (x, _) = oscillator(omega, 1.0 / n as f64, n);
-            (x - 1.0).abs()
+            let (x, _) = oscillator(omega, 0.37 / n as f64, n);
+            (x - (omega * 0.37).cos()).abs()
         };
         let (e1, e2) = (err(200), err(400));
         let order = (e1 / e2).log2();
