@@ -11,6 +11,7 @@
 pub mod description;
 pub mod export;
 pub mod import;
+pub mod logger;
 pub mod model;
 pub mod types;
 pub mod units;

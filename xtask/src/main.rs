@@ -2,6 +2,8 @@
 //!
 //! - `cargo xtask fmu`: builds the release `cdylib` of every unit (packages with
 //!   `[package.metadata.fmu] model-identifier`) and writes `target/fmu/<modelIdentifier>.fmu`.
+//! - `cargo xtask demo`: the end-to-end demo on built-in defaults.
+//! - `cargo xtask test`: packages every FMU, then runs the whole test suite in release against them.
 //! - `cargo xtask descriptions`: regenerates `model-descriptions/<id>/modelDescription.xml` from each
 //!   unit's variable table (through the unit's own `model_description` test with `FMI_BLESS=1`).
 
@@ -28,6 +30,14 @@ enum Task {
     },
     /// Regenerate model-descriptions/ from the units' variable tables.
     Descriptions,
+    /// The end-to-end demo on built-in defaults (builds what it needs).
+    Demo,
+    /// Everything CI runs: package all FMUs, then `cargo test --release --workspace` against them.
+    Test {
+        /// Extra arguments for `cargo test` (after `--`, e.g. a test name filter).
+        #[arg(last = true)]
+        cargo_test_args: Vec<String>,
+    },
 }
 
 /// A workspace package that is an FMU.
@@ -244,5 +254,21 @@ fn main() -> Result<()> {
     match cli.task {
         Task::Fmu { only } => package(&ws, &only),
         Task::Descriptions => descriptions(&ws),
+        Task::Demo => {
+            package(&ws, &[])?;
+            run(Command::new("python3")
+                .arg(ws.root.join("tools/fmpy_check.py"))
+                .arg(ws.target.join("fmu")))
+        }
+        Task::Test { cargo_test_args } => {
+            package(&ws, &[])?;
+            let mut test = cargo();
+            test.args(["test", "--release", "--workspace"])
+                .env("TRACK_COSIM_FMU_DIR", ws.target.join("fmu"));
+            if !cargo_test_args.is_empty() {
+                test.arg("--").args(&cargo_test_args);
+            }
+            run(&mut test)
+        }
     }
 }
