@@ -27,9 +27,21 @@ fn main() {
     let t0 = Instant::now();
     let rec = record_passage(&mut m, tie, 1e-3, 0.0).unwrap();
     let wall = t0.elapsed().as_secs_f64();
-    let amax = rec.tie_acceleration.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let amin = rec.tie_acceleration.iter().copied().fold(f64::INFINITY, f64::min);
-    let fmax = rec.rail_seat_force.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let amax = rec
+        .tie_acceleration
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
+    let amin = rec
+        .tie_acceleration
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    let fmax = rec
+        .rail_seat_force
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
     println!(
         "n_ties {n_ties} epb {epb} dt {dt:e} loads {loads}: peak tie {tie} disp {:.6} mm, acc [{amin:.3}, {amax:.3}] m/s2, seat {fmax:.0} N, wall {wall:.3} s",
         rec.peak_displacement() * 1e3

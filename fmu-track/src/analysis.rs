@@ -105,10 +105,18 @@ mod tests {
     #[test]
     fn spectrum_finds_a_pure_tone() {
         let dt = 1e-3;
-        let s: Vec<f64> = (0..4000).map(|k| 0.5 * (2.0 * std::f64::consts::PI * 16.0 * k as f64 * dt).sin()).collect();
+        let s: Vec<f64> = (0..4000)
+            .map(|k| 0.5 * (2.0 * std::f64::consts::PI * 16.0 * k as f64 * dt).sin())
+            .collect();
         let f: Vec<f64> = (0..300).map(|i| i as f64 * 0.1).collect();
         let a = amplitude_spectrum(&s, dt, &f);
-        let (fp, ap) = spectral_peaks(&f, &a).into_iter().max_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
-        assert!((fp - 16.0).abs() < 0.05 && (ap - 0.5).abs() < 0.01, "{fp} {ap}");
+        let (fp, ap) = spectral_peaks(&f, &a)
+            .into_iter()
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap();
+        assert!(
+            (fp - 16.0).abs() < 0.05 && (ap - 0.5).abs() < 0.01,
+            "{fp} {ap}"
+        );
     }
 }

@@ -69,6 +69,10 @@ mod tests {
         let w = Winkler::new(&t, 100e3);
         assert!((w.modulus / 46.9e6 - 1.0).abs() < 2e-3, "{}", w.modulus);
         assert!((w.beta / 1.153 - 1.0).abs() < 1e-3, "{}", w.beta);
-        assert!((w.max_deflection() / 1.230e-3 - 1.0).abs() < 2e-3, "{}", w.max_deflection());
+        assert!(
+            (w.max_deflection() / 1.230e-3 - 1.0).abs() < 2e-3,
+            "{}",
+            w.max_deflection()
+        );
     }
 }

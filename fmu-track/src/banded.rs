@@ -45,7 +45,11 @@ impl SymBand {
     /// Adds `v` to entries (i, j) and (j, i). Panics if outside the band (a meshing bug).
     pub fn add(&mut self, i: usize, j: usize, v: f64) {
         let (i, j) = if i >= j { (i, j) } else { (j, i) };
-        assert!(i - j <= self.b, "entry ({i},{j}) outside half-bandwidth {}", self.b);
+        assert!(
+            i - j <= self.b,
+            "entry ({i},{j}) outside half-bandwidth {}",
+            self.b
+        );
         let k = self.idx(i, j);
         self.data[k] += v;
     }

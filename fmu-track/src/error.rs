@@ -76,7 +76,11 @@ pub(crate) fn positive(what: &'static str, location: &str, value: f64) -> Result
 }
 
 /// Returns an [`TrackError::InvalidParameter`] unless `value` is finite and >= 0.
-pub(crate) fn non_negative(what: &'static str, location: &str, value: f64) -> Result<(), TrackError> {
+pub(crate) fn non_negative(
+    what: &'static str,
+    location: &str,
+    value: f64,
+) -> Result<(), TrackError> {
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {

@@ -19,7 +19,14 @@ pub const PHI: f64 = 0.5;
 /// One Zhai step in place: `a` = A_n, `a_prev` = A_{n−1} (overwritten with A_n).
 /// `dt_prev` = 0 marks the first step (ψ = φ = 0).
 #[inline]
-pub fn zhai_step(x: &mut [f64], v: &mut [f64], a: &[f64], a_prev: &mut [f64], dt: f64, dt_prev: f64) {
+pub fn zhai_step(
+    x: &mut [f64],
+    v: &mut [f64],
+    a: &[f64],
+    a_prev: &mut [f64],
+    dt: f64,
+    dt_prev: f64,
+) {
     let dt2 = dt * dt;
     if dt_prev > 0.0 {
         let r = dt / dt_prev;

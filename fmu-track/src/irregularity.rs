@@ -28,7 +28,10 @@ impl Irregularity {
                 return Err(bad(i + 1, "non-finite value".into()));
             }
             if i > 0 && x[i] <= x[i - 1] {
-                return Err(bad(i + 1, format!("x must increase strictly ({} after {})", x[i], x[i - 1])));
+                return Err(bad(
+                    i + 1,
+                    format!("x must increase strictly ({} after {})", x[i], x[i - 1]),
+                ));
             }
         }
         Ok(Irregularity { x, r })
@@ -42,7 +45,10 @@ impl Irregularity {
             if line.is_empty() {
                 continue;
             }
-            let cols: Vec<&str> = line.split(|c: char| c == ',' || c.is_whitespace()).filter(|s| !s.is_empty()).collect();
+            let cols: Vec<&str> = line
+                .split(|c: char| c == ',' || c.is_whitespace())
+                .filter(|s| !s.is_empty())
+                .collect();
             if cols.len() != 2 {
                 return Err(TrackError::Irregularity {
                     path: origin.into(),
@@ -101,7 +107,9 @@ mod tests {
 
     #[test]
     fn malformed_line_is_reported_with_its_number() {
-        let e = Irregularity::parse("0 0\n1 x\n", "f.txt").unwrap_err().to_string();
+        let e = Irregularity::parse("0 0\n1 x\n", "f.txt")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("f.txt") && e.contains("line 2"), "{e}");
     }
 }

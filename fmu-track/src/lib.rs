@@ -16,6 +16,9 @@
 //! assert!(u_r.is_finite() && v_r.is_finite());
 //! ```
 
+// Numeric kernels index several arrays in lockstep; index loops read like the equations.
+#![allow(clippy::needless_range_loop)]
+
 pub mod analysis;
 pub mod analytic;
 pub mod banded;

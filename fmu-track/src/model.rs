@@ -73,7 +73,7 @@ impl Default for ModelConfig {
 }
 
 /// A wheel (one per wheelset: the rails are symmetric and one is modelled).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 struct Wheel {
     /// Distance behind the first axle (m).
     offset: f64,
@@ -106,7 +106,7 @@ pub struct TrackState {
 }
 
 /// Immutable part of the model: configuration and everything derived from it.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug)]
 struct System {
     config: ModelConfig,
     rail: RailBeam,
@@ -132,12 +132,48 @@ struct Scratch {
 }
 
 /// The train–track model. See the module docs for conventions.
+///
+/// Serialises as its configuration (TOML text) plus its [`TrackState`]; deserialising rebuilds
+/// the derived matrices deterministically, so a restored model continues bit for bit. (The
+/// configuration goes as TOML because the train's tagged enum needs a self-describing format,
+/// while the state must travel through compact binary formats such as postcard.)
 #[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(into = "ModelWire", try_from = "ModelWire")]
 pub struct TrainTrackModel {
     sys: System,
     state: TrackState,
-    #[serde(skip)]
     scratch: Scratch,
+}
+
+/// Serialised form of [`TrainTrackModel`].
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct ModelWire {
+    config_toml: String,
+    state: TrackState,
+}
+
+impl From<TrainTrackModel> for ModelWire {
+    fn from(m: TrainTrackModel) -> Self {
+        ModelWire {
+            config_toml: toml::to_string(&m.sys.config)
+                .expect("model configuration serialises to TOML"),
+            state: m.state,
+        }
+    }
+}
+
+impl TryFrom<ModelWire> for TrainTrackModel {
+    type Error = TrackError;
+    fn try_from(w: ModelWire) -> Result<Self, TrackError> {
+        let config: ModelConfig =
+            toml::from_str(&w.config_toml).map_err(|e| TrackError::TrainFile {
+                path: "<serialised model>".into(),
+                message: e.to_string(),
+            })?;
+        let mut m = TrainTrackModel::new(config)?;
+        m.set_state(w.state)?;
+        Ok(m)
+    }
 }
 
 impl System {
@@ -272,7 +308,15 @@ impl System {
 
     /// Forces → accelerations `acc` at time t with input force `f_a` (N, up + on the rail);
     /// writes each wheel's contact force to `wheel_force`.
-    fn eval(&self, t: f64, x: &[f64], v: &[f64], f_a: f64, acc: &mut [f64], wheel_force: &mut [f64]) {
+    fn eval(
+        &self,
+        t: f64,
+        x: &[f64],
+        v: &[f64],
+        f_a: f64,
+        acc: &mut [f64],
+        wheel_force: &mut [f64],
+    ) {
         let tp = &self.config.track;
         let nr = self.n_rail;
         let ns = self.slot_tie.len();
@@ -287,19 +331,34 @@ impl System {
         for (s, &tie) in self.slot_tie.iter().enumerate() {
             let d = self.rail.tie_dof(tie);
             let f_pad = spring_damper(tp.pad_stiffness, tp.pad_damping, x[d] - xs[s], v[d] - vs[s]);
-            let f_bal = spring_damper(tp.ballast_stiffness, tp.ballast_damping, xs[s] - xb[s], vs[s] - vb[s]);
+            let f_bal = spring_damper(
+                tp.ballast_stiffness,
+                tp.ballast_damping,
+                xs[s] - xb[s],
+                vs[s] - vb[s],
+            );
             let f_sub = spring_damper(tp.subgrade_stiffness, tp.subgrade_damping, xb[s], vb[s]);
             acc_rail[d] -= f_pad;
             acc_tie[s] = (f_pad - f_bal) / tp.half_tie_mass;
             acc_bal[s] = f_bal - f_sub;
         }
         for &(a, b) in &self.shear_pairs {
-            let f = spring_damper(tp.ballast_shear_stiffness, tp.ballast_shear_damping, xb[a] - xb[b], vb[a] - vb[b]);
+            let f = spring_damper(
+                tp.ballast_shear_stiffness,
+                tp.ballast_shear_damping,
+                xb[a] - xb[b],
+                vb[a] - vb[b],
+            );
             acc_bal[a] -= f;
             acc_bal[b] += f;
         }
         for &a in &self.shear_grounded {
-            acc_bal[a] -= spring_damper(tp.ballast_shear_stiffness, tp.ballast_shear_damping, xb[a], vb[a]);
+            acc_bal[a] -= spring_damper(
+                tp.ballast_shear_stiffness,
+                tp.ballast_shear_damping,
+                xb[a],
+                vb[a],
+            );
         }
         let inv_mb = 1.0 / tp.ballast_mass;
         acc_bal.iter_mut().for_each(|f| *f *= inv_mb);
@@ -321,7 +380,8 @@ impl System {
         for (c, car) in self.cars.iter().enumerate() {
             let o = self.veh_off + CAR_DOFS * c;
             let k = 4 * c;
-            let contact = [0, 1, 2, 3].map(|w| 2.0 * (wheel_force[k + w] - self.wheels[k + w].static_load));
+            let contact =
+                [0, 1, 2, 3].map(|w| 2.0 * (wheel_force[k + w] - self.wheels[k + w].static_load));
             car.accelerations(
                 &x[o..o + CAR_DOFS],
                 &v[o..o + CAR_DOFS],
@@ -370,7 +430,11 @@ impl TrainTrackModel {
     /// Restores a saved state (bit-exact); fails if it belongs to another configuration.
     pub fn set_state(&mut self, state: TrackState) -> Result<(), TrackError> {
         let n = self.sys.n_state;
-        if state.x.len() != n || state.v.len() != n || state.a_prev.len() != n || state.liftoff_time.len() != self.sys.wheels.len() {
+        if state.x.len() != n
+            || state.v.len() != n
+            || state.a_prev.len() != n
+            || state.liftoff_time.len() != self.sys.wheels.len()
+        {
             return Err(TrackError::StateMismatch(format!(
                 "expected {n} DOFs and {} wheels, got {} DOFs and {} wheels",
                 self.sys.wheels.len(),
@@ -390,7 +454,13 @@ impl TrainTrackModel {
     /// Advances from `t_from` by `h` (s) with the coupling force F_a(t) = f_a_start +
     /// f_a_slope·(t − t_from) (N per rail seat, up + on the rail; first-order hold), in
     /// n = ⌈h/inner_dt⌉ equal inner steps. F_a is ignored when there is no coupled crosstie.
-    pub fn advance(&mut self, t_from: f64, h: f64, f_a_start: f64, f_a_slope: f64) -> Result<(), TrackError> {
+    pub fn advance(
+        &mut self,
+        t_from: f64,
+        h: f64,
+        f_a_start: f64,
+        f_a_slope: f64,
+    ) -> Result<(), TrackError> {
         if !(h.is_finite() && h > 0.0) {
             return Err(TrackError::BadStep {
                 what: "h",
@@ -398,9 +468,17 @@ impl TrainTrackModel {
                 extra: " and > 0",
             });
         }
-        for (what, value) in [("t_from", t_from), ("f_a_start", f_a_start), ("f_a_slope", f_a_slope)] {
+        for (what, value) in [
+            ("t_from", t_from),
+            ("f_a_start", f_a_start),
+            ("f_a_slope", f_a_slope),
+        ] {
             if !value.is_finite() {
-                return Err(TrackError::BadStep { what, value, extra: "" });
+                return Err(TrackError::BadStep {
+                    what,
+                    value,
+                    extra: "",
+                });
             }
         }
         let t0 = self.state.t;
@@ -414,7 +492,9 @@ impl TrainTrackModel {
             self.scratch.acc = vec![0.0; self.sys.n_state];
             self.scratch.wheel_force = vec![0.0; self.sys.wheels.len()];
         }
-        let n_sub = ((h / self.sys.config.run.inner_dt) * (1.0 - 1e-12)).ceil().max(1.0) as u64;
+        let n_sub = ((h / self.sys.config.run.inner_dt) * (1.0 - 1e-12))
+            .ceil()
+            .max(1.0) as u64;
         let dt = h / n_sub as f64;
         let limit = self.sys.config.run.liftoff_limit;
         let st = &mut self.state;
@@ -422,8 +502,22 @@ impl TrainTrackModel {
         for k in 0..n_sub {
             let tau = k as f64 * dt;
             let t = t_from + tau;
-            self.sys.eval(t, &st.x, &st.v, f_a_start + f_a_slope * tau, &mut sc.acc, &mut sc.wheel_force);
-            zhai_step(&mut st.x, &mut st.v, &sc.acc, &mut st.a_prev, dt, st.dt_prev);
+            self.sys.eval(
+                t,
+                &st.x,
+                &st.v,
+                f_a_start + f_a_slope * tau,
+                &mut sc.acc,
+                &mut sc.wheel_force,
+            );
+            zhai_step(
+                &mut st.x,
+                &mut st.v,
+                &sc.acc,
+                &mut st.a_prev,
+                dt,
+                st.dt_prev,
+            );
             st.dt_prev = dt;
             st.steps += 1;
             for (j, w) in self.sys.wheels.iter().enumerate() {
@@ -500,11 +594,17 @@ impl TrainTrackModel {
     // ---- observables (computed on demand from the state) ---------------------------------
 
     fn tie_dof(&self, tie: usize) -> Option<usize> {
-        (1..=self.n_ties()).contains(&tie).then(|| self.sys.rail.tie_dof(tie - 1))
+        (1..=self.n_ties())
+            .contains(&tie)
+            .then(|| self.sys.rail.tie_dof(tie - 1))
     }
 
     fn slot(&self, tie: usize) -> Option<usize> {
-        self.sys.tie_slot.get(tie.checked_sub(1)?).copied().flatten()
+        self.sys
+            .tie_slot
+            .get(tie.checked_sub(1)?)
+            .copied()
+            .flatten()
     }
 
     /// Rail deflection at crosstie `tie` (1-based) (m, up +).
@@ -519,7 +619,9 @@ impl TrainTrackModel {
 
     /// Rail deflection at any x in the span (m, up +), FE interpolation (no local bubble); 0 outside.
     pub fn rail_displacement_at(&self, x: f64) -> f64 {
-        self.sys.rail.deflection_at(&self.state.x[..self.sys.n_rail], x)
+        self.sys
+            .rail
+            .deflection_at(&self.state.x[..self.sys.n_rail], x)
     }
 
     /// u_r: rail displacement at the coupled rail seat (m, up +); None without coupling.
@@ -545,7 +647,8 @@ impl TrainTrackModel {
     /// Displacement of the ballast block under crosstie `tie` (m, up +).
     pub fn ballast_displacement(&self, tie: usize) -> Option<f64> {
         let ns = self.sys.slot_tie.len();
-        self.slot(tie).map(|s| self.state.x[self.sys.n_rail + ns + s])
+        self.slot(tie)
+            .map(|s| self.state.x[self.sys.n_rail + ns + s])
     }
 
     fn pad_and_ballast_forces(&self, tie: usize) -> Option<(f64, f64)> {
@@ -554,7 +657,12 @@ impl TrainTrackModel {
         let (x, v) = (&self.state.x, &self.state.v);
         let (nr, ns) = (self.sys.n_rail, self.sys.slot_tie.len());
         let d = self.sys.rail.tie_dof(tie - 1);
-        let f_pad = spring_damper(tp.pad_stiffness, tp.pad_damping, x[d] - x[nr + s], v[d] - v[nr + s]);
+        let f_pad = spring_damper(
+            tp.pad_stiffness,
+            tp.pad_damping,
+            x[d] - x[nr + s],
+            v[d] - v[nr + s],
+        );
         let f_bal = spring_damper(
             tp.ballast_stiffness,
             tp.ballast_damping,
@@ -577,8 +685,15 @@ impl TrainTrackModel {
 
     /// Wheel–rail contact force P of wheel `wheel` (0-based, front first) (N, compression +).
     pub fn wheel_rail_force(&self, wheel: usize) -> Option<f64> {
-        (wheel < self.sys.wheels.len())
-            .then(|| self.sys.wheel_contact(wheel, self.sys.first_axle_position(self.state.t), &self.state.x).0)
+        (wheel < self.sys.wheels.len()).then(|| {
+            self.sys
+                .wheel_contact(
+                    wheel,
+                    self.sys.first_axle_position(self.state.t),
+                    &self.state.x,
+                )
+                .0
+        })
     }
 
     /// Car body bounce (m/s², up +) and pitch (rad/s², nose up +) accelerations of car `car`
@@ -586,25 +701,36 @@ impl TrainTrackModel {
     pub fn car_body_acceleration(&self, car: usize) -> Option<(f64, f64)> {
         let dyn_ = self.sys.cars.get(car)?;
         let o = self.sys.veh_off + CAR_DOFS * car;
-        Some(dyn_.body_accelerations(&self.state.x[o..o + CAR_DOFS], &self.state.v[o..o + CAR_DOFS]))
+        Some(dyn_.body_accelerations(
+            &self.state.x[o..o + CAR_DOFS],
+            &self.state.v[o..o + CAR_DOFS],
+        ))
     }
 
     /// Displacement of car DOF `dof` (0..10, order of [`crate::vehicle`]) of car `car` from static equilibrium.
     pub fn car_dof(&self, car: usize, dof: usize) -> Option<f64> {
-        (car < self.sys.cars.len() && dof < CAR_DOFS).then(|| self.state.x[self.sys.veh_off + CAR_DOFS * car + dof])
+        (car < self.sys.cars.len() && dof < CAR_DOFS)
+            .then(|| self.state.x[self.sys.veh_off + CAR_DOFS * car + dof])
     }
 
-    /// Mechanical energy of the track (J): rail kinetic and strain energy, tie and ballast kinetic
-    /// energy, pad, ballast, subgrade and shear spring energy (no wheels, no vehicle).
+    /// Mechanical energy of the track (J) at the current state: rail kinetic and strain energy,
+    /// tie and ballast kinetic energy, pad, ballast, subgrade and shear spring energy (no wheels,
+    /// no vehicle).
     pub fn track_energy(&self) -> f64 {
+        self.track_energy_of(&self.state.x, &self.state.v)
+    }
+
+    /// [`Self::track_energy`] for arbitrary state vectors `x`, `v` (full state layout): ½vᵀMv + ½xᵀKx
+    /// of the track part. Used for energy and invariant checks.
+    pub fn track_energy_of(&self, x: &[f64], v: &[f64]) -> f64 {
         let tp = &self.sys.config.track;
-        let (x, v) = (&self.state.x, &self.state.v);
         let (nr, ns) = (self.sys.n_rail, self.sys.slot_tie.len());
         let mut e = self.sys.rail.strain_energy(&x[..nr]) + self.sys.rail.kinetic_energy(&v[..nr]);
         for (s, &tie) in self.sys.slot_tie.iter().enumerate() {
             let d = self.sys.rail.tie_dof(tie);
             let (zs, zb) = (x[nr + s], x[nr + ns + s]);
-            e += 0.5 * tp.half_tie_mass * v[nr + s].powi(2) + 0.5 * tp.ballast_mass * v[nr + ns + s].powi(2);
+            e += 0.5 * tp.half_tie_mass * v[nr + s].powi(2)
+                + 0.5 * tp.ballast_mass * v[nr + ns + s].powi(2);
             e += 0.5 * tp.pad_stiffness * (x[d] - zs).powi(2);
             e += 0.5 * tp.ballast_stiffness * (zs - zb).powi(2);
             e += 0.5 * tp.subgrade_stiffness * zb * zb;
@@ -616,6 +742,16 @@ impl TrainTrackModel {
             e += 0.5 * tp.ballast_shear_stiffness * x[nr + ns + a].powi(2);
         }
         e
+    }
+
+    /// Number of rail DOFs at the start of the state vector (2 per FE node: w, θ).
+    pub fn n_rail_dofs(&self) -> usize {
+        self.sys.n_rail
+    }
+
+    /// Positions (m) of the rail FE nodes (DOFs 2k, 2k+1 of the state are w, θ of node k).
+    pub fn rail_nodes(&self) -> &[f64] {
+        self.sys.rail.nodes()
     }
 
     /// Energy of the car DOFs about static equilibrium (J), contact springs excluded.

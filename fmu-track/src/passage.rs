@@ -22,13 +22,21 @@ pub struct PassageRecord {
 impl PassageRecord {
     /// Most negative crosstie displacement (m).
     pub fn peak_displacement(&self) -> f64 {
-        self.tie_displacement.iter().copied().fold(f64::INFINITY, f64::min)
+        self.tie_displacement
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min)
     }
 }
 
 /// Runs from the model's current time to the passage end (plus `tail` s) in communication steps
 /// `h`, recording crosstie `tie` (1-based; must be a lumped crosstie).
-pub fn record_passage(model: &mut TrainTrackModel, tie: usize, h: f64, tail: f64) -> Result<PassageRecord, TrackError> {
+pub fn record_passage(
+    model: &mut TrainTrackModel,
+    tie: usize,
+    h: f64,
+    tail: f64,
+) -> Result<PassageRecord, TrackError> {
     let t_end = model.passage_end_time() + tail;
     let mut rec = PassageRecord::default();
     let n = ((t_end - model.time()) / h).ceil().max(0.0) as usize;
@@ -36,10 +44,14 @@ pub fn record_passage(model: &mut TrainTrackModel, tie: usize, h: f64, tail: f64
         let t = model.time();
         model.advance(t, h, 0.0, 0.0)?;
         rec.t.push(model.time());
-        rec.tie_displacement.push(model.tie_displacement(tie).unwrap_or(f64::NAN));
-        rec.tie_acceleration.push(model.tie_acceleration(tie).unwrap_or(f64::NAN));
-        rec.rail_seat_force.push(model.rail_seat_force(tie).unwrap_or(f64::NAN));
-        rec.rail_displacement.push(model.rail_displacement(tie).unwrap_or(f64::NAN));
+        rec.tie_displacement
+            .push(model.tie_displacement(tie).unwrap_or(f64::NAN));
+        rec.tie_acceleration
+            .push(model.tie_acceleration(tie).unwrap_or(f64::NAN));
+        rec.rail_seat_force
+            .push(model.rail_seat_force(tie).unwrap_or(f64::NAN));
+        rec.rail_displacement
+            .push(model.rail_displacement(tie).unwrap_or(f64::NAN));
     }
     Ok(rec)
 }

@@ -59,11 +59,19 @@ pub struct RailBeam {
 impl RailBeam {
     /// Builds the mesh for `n_ties` crossties at `spacing` (m), bending stiffness `ei` (N·m²) and
     /// mass per length `mass_per_length` (kg/m). Inputs are validated by the caller.
-    pub fn new(n_ties: usize, spacing: f64, elements_per_bay: usize, ei: f64, mass_per_length: f64) -> Self {
+    pub fn new(
+        n_ties: usize,
+        spacing: f64,
+        elements_per_bay: usize,
+        ei: f64,
+        mass_per_length: f64,
+    ) -> Self {
         let ne = elements_per_bay.max(1);
         let length = (n_ties + 1) as f64 * spacing;
         let n_nodes = (n_ties + 1) * ne + 1;
-        let nodes: Vec<f64> = (0..n_nodes).map(|k| k as f64 * spacing / ne as f64).collect();
+        let nodes: Vec<f64> = (0..n_nodes)
+            .map(|k| k as f64 * spacing / ne as f64)
+            .collect();
         let tie_node: Vec<usize> = (1..=n_ties).map(|i| i * ne).collect();
         let n_dof = 2 * nodes.len();
         let mut stiffness = SymBand::zeros(n_dof, 3);
@@ -96,7 +104,8 @@ impl RailBeam {
             stiffness.constrain(d, 0.0);
             mass.constrain(d, 1.0);
         }
-        let mass_factor = BandCholesky::factor(&mass).expect("consistent beam mass matrix is positive definite");
+        let mass_factor =
+            BandCholesky::factor(&mass).expect("consistent beam mass matrix is positive definite");
         RailBeam {
             nodes,
             tie_node,
@@ -237,7 +246,9 @@ mod tests {
         }
         // Gaussian elimination (small system).
         for c in 0..n {
-            let piv = (c..n).max_by(|&a, &b| k[a][c].abs().total_cmp(&k[b][c].abs())).unwrap();
+            let piv = (c..n)
+                .max_by(|&a, &b| k[a][c].abs().total_cmp(&k[b][c].abs()))
+                .unwrap();
             k.swap(c, piv);
             f.swap(c, piv);
             for rr in c + 1..n {

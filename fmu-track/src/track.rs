@@ -102,7 +102,9 @@ impl TrackParams {
 
     /// Series support stiffness per rail seat K = (1/k_p + 1/k_b + 1/k_f)⁻¹ (N/m), parameters.md §4.
     pub fn series_support_stiffness(&self) -> f64 {
-        1.0 / (1.0 / self.pad_stiffness + 1.0 / self.ballast_stiffness + 1.0 / self.subgrade_stiffness)
+        1.0 / (1.0 / self.pad_stiffness
+            + 1.0 / self.ballast_stiffness
+            + 1.0 / self.subgrade_stiffness)
     }
 
     /// Checks every value; the error names the field.
@@ -134,8 +136,16 @@ impl TrackParams {
         positive("track.ballast_mass", at, self.ballast_mass)?;
         positive("track.ballast_stiffness", at, self.ballast_stiffness)?;
         non_negative("track.ballast_damping", at, self.ballast_damping)?;
-        non_negative("track.ballast_shear_stiffness", at, self.ballast_shear_stiffness)?;
-        non_negative("track.ballast_shear_damping", at, self.ballast_shear_damping)?;
+        non_negative(
+            "track.ballast_shear_stiffness",
+            at,
+            self.ballast_shear_stiffness,
+        )?;
+        non_negative(
+            "track.ballast_shear_damping",
+            at,
+            self.ballast_shear_damping,
+        )?;
         positive("track.subgrade_stiffness", at, self.subgrade_stiffness)?;
         non_negative("track.subgrade_damping", at, self.subgrade_damping)?;
         if self.coupled_tie > self.n_ties {
@@ -174,7 +184,13 @@ mod tests {
             ..TrackParams::default()
         };
         let e = p.validate().unwrap_err();
-        assert!(matches!(e, TrackError::CoupledTieOutOfRange { tie: 31, n_ties: 30 }));
+        assert!(matches!(
+            e,
+            TrackError::CoupledTieOutOfRange {
+                tie: 31,
+                n_ties: 30
+            }
+        ));
         assert!(e.to_string().contains("1..=30"));
     }
 
@@ -184,6 +200,10 @@ mod tests {
             tie_spacing: 0.0,
             ..TrackParams::default()
         };
-        assert!(p.validate().unwrap_err().to_string().contains("track.tie_spacing"));
+        assert!(p
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("track.tie_spacing"));
     }
 }

@@ -264,7 +264,9 @@ impl TrainSpec {
     /// Axles front to back: (offset behind the first axle (m), static axle load (N), car index).
     pub fn axles(&self) -> Vec<(f64, f64, usize)> {
         match self {
-            TrainSpec::MovingLoads { axles, .. } => axles.iter().map(|a| (a.offset, a.load, 0)).collect(),
+            TrainSpec::MovingLoads { axles, .. } => {
+                axles.iter().map(|a| (a.offset, a.load, 0)).collect()
+            }
             TrainSpec::Multibody { .. } => {
                 let cars = self.expanded_cars();
                 let mut out = Vec::with_capacity(4 * cars.len());
@@ -287,7 +289,11 @@ impl TrainSpec {
     pub fn to_moving_loads(&self) -> TrainSpec {
         TrainSpec::MovingLoads {
             name: format!("{}-moving-loads", self.name()),
-            axles: self.axles().into_iter().map(|(offset, load, _)| AxleLoad { offset, load }).collect(),
+            axles: self
+                .axles()
+                .into_iter()
+                .map(|(offset, load, _)| AxleLoad { offset, load })
+                .collect(),
         }
     }
 
@@ -366,10 +372,19 @@ mod tests {
         text = text.replace("body_mass =", "bodymass_typo =");
         let e = TrainSpec::from_toml_str(&text, "bad.toml").unwrap_err();
         let msg = e.to_string();
-        assert!(msg.contains("bad.toml") && msg.contains("bodymass_typo"), "{msg}");
+        assert!(
+            msg.contains("bad.toml") && msg.contains("bodymass_typo"),
+            "{msg}"
+        );
         let text = TrainSpec::acela().to_toml_string();
-        let cut: String = text.lines().filter(|l| !l.starts_with("wheel_radius")).collect::<Vec<_>>().join("\n");
-        let msg = TrainSpec::from_toml_str(&cut, "cut.toml").unwrap_err().to_string();
+        let cut: String = text
+            .lines()
+            .filter(|l| !l.starts_with("wheel_radius"))
+            .collect::<Vec<_>>()
+            .join("\n");
+        let msg = TrainSpec::from_toml_str(&cut, "cut.toml")
+            .unwrap_err()
+            .to_string();
         assert!(msg.contains("wheel_radius"), "{msg}");
     }
 
@@ -389,7 +404,16 @@ mod tests {
     fn zero_axle_spacing_is_rejected() {
         let t = TrainSpec::MovingLoads {
             name: "x".into(),
-            axles: vec![AxleLoad { offset: 0.0, load: 1e5 }, AxleLoad { offset: 0.0, load: 1e5 }],
+            axles: vec![
+                AxleLoad {
+                    offset: 0.0,
+                    load: 1e5,
+                },
+                AxleLoad {
+                    offset: 0.0,
+                    load: 1e5,
+                },
+            ],
         };
         assert!(t.validate().unwrap_err().to_string().contains("spacing"));
     }

@@ -90,7 +90,10 @@ impl CarDynamics {
     /// Car body bounce (m/s²) and pitch (rad/s²) accelerations.
     pub fn body_accelerations(&self, x: &[f64], v: &[f64]) -> (f64, f64) {
         let fs = self.secondary(x, v);
-        (-(fs[0] + fs[1]) / self.m_c, -(self.l_c * fs[0] - self.l_c * fs[1]) / self.j_c)
+        (
+            -(fs[0] + fs[1]) / self.m_c,
+            -(self.l_c * fs[0] - self.l_c * fs[1]) / self.j_c,
+        )
     }
 
     /// Kinetic plus elastic energy of the car's DOFs (J), about static equilibrium.
@@ -137,8 +140,13 @@ mod tests {
         let mut a = [0.0; 10];
         let f = [1000.0, -500.0, 250.0, 125.0];
         car.accelerations(&x, &v, f, &mut a);
-        let p = c.body_mass * a[0] + c.bogie_mass * (a[2] + a[4]) + c.wheelset_mass * (a[6] + a[7] + a[8] + a[9]);
+        let p = c.body_mass * a[0]
+            + c.bogie_mass * (a[2] + a[4])
+            + c.wheelset_mass * (a[6] + a[7] + a[8] + a[9]);
         let total: f64 = f.iter().sum();
-        assert!((p - total).abs() < 1e-6 * total.abs().max(1.0), "{p} vs {total}");
+        assert!(
+            (p - total).abs() < 1e-6 * total.abs().max(1.0),
+            "{p} vs {total}"
+        );
     }
 }

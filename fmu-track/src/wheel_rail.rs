@@ -21,7 +21,9 @@ pub struct HertzContact {
 impl HertzContact {
     /// Contact law of a wheel with rolling radius `radius` (m).
     pub fn for_radius(radius: f64) -> Self {
-        HertzContact { g: hertz_constant(radius) }
+        HertzContact {
+            g: hertz_constant(radius),
+        }
     }
 
     /// Normal force P (N, compression +) for compression δ (m): (δ/G)^{3/2}, 0 when δ ≤ 0.

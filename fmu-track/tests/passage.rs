@@ -27,20 +27,44 @@ fn crosstie_15_shows_32_axle_peaks_and_the_axle_passing_lines() {
     let co: Vec<f64> = peaks[4..28].iter().map(|p| p.1).collect();
     let pc_max = pc.iter().copied().fold(f64::INFINITY, f64::min);
     let co_max = co.iter().copied().fold(f64::INFINITY, f64::min);
-    println!("peak crosstie-15 displacement: power car {:.4} mm, coach {:.4} mm", pc_max * 1e3, co_max * 1e3);
-    let amax = rec.tie_acceleration.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let amin = rec.tie_acceleration.iter().copied().fold(f64::INFINITY, f64::min);
-    let fmax = rec.rail_seat_force.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    println!("crosstie-15 acceleration {amin:.3} .. {amax:.3} m/s^2; peak rail-seat force {fmax:.0} N");
+    println!(
+        "peak crosstie-15 displacement: power car {:.4} mm, coach {:.4} mm",
+        pc_max * 1e3,
+        co_max * 1e3
+    );
+    let amax = rec
+        .tie_acceleration
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
+    let amin = rec
+        .tie_acceleration
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    let fmax = rec
+        .rail_seat_force
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
+    println!(
+        "crosstie-15 acceleration {amin:.3} .. {amax:.3} m/s^2; peak rail-seat force {fmax:.0} N"
+    );
     // Heavier power-car axles (22.7 t vs 16 t) deflect the track more, roughly in proportion.
     let ratio = pc_max / co_max;
-    assert!(ratio > 1.3 && ratio < 1.6, "power car / coach peak ratio {ratio}");
+    assert!(
+        ratio > 1.3 && ratio < 1.6,
+        "power car / coach peak ratio {ratio}"
+    );
     let _ = m;
 
     // Spectra: each seed-paper line (6, 11, 13, 16, 18 Hz) has a local maximum within 1 Hz that
     // reaches >= 20 % of the spectrum maximum over 3-30 Hz (car-passing harmonics below 3 Hz excluded).
     let f: Vec<f64> = (60..=600).map(|i| i as f64 * 0.05).collect();
-    for (what, sig) in [("displacement", &rec.tie_displacement), ("acceleration", &rec.tie_acceleration)] {
+    for (what, sig) in [
+        ("displacement", &rec.tie_displacement),
+        ("acceleration", &rec.tie_acceleration),
+    ] {
         let a = amplitude_spectrum(sig, 1e-3, &f);
         let amax = a.iter().copied().fold(0.0, f64::max);
         let peaks = spectral_peaks(&f, &a);
@@ -51,8 +75,13 @@ fn crosstie_15_shows_32_axle_peaks_and_the_axle_passing_lines() {
                 .filter(|p| (p.0 - target).abs() <= 1.0)
                 .max_by(|x, y| x.1.total_cmp(&y.1))
                 .copied();
-            let (fp, ap) = best.unwrap_or_else(|| panic!("{what}: no spectral peak within 1 Hz of {target} Hz"));
-            assert!(ap >= 0.2 * amax, "{what}: line near {target} Hz at {fp} Hz is only {:.2} of the maximum", ap / amax);
+            let (fp, ap) = best
+                .unwrap_or_else(|| panic!("{what}: no spectral peak within 1 Hz of {target} Hz"));
+            assert!(
+                ap >= 0.2 * amax,
+                "{what}: line near {target} Hz at {fp} Hz is only {:.2} of the maximum",
+                ap / amax
+            );
             found.push(format!("{fp:.2} Hz ({:.2})", ap / amax));
         }
         println!("{what} spectrum lines: {}", found.join(", "));
@@ -68,7 +97,12 @@ fn default_discretisation_is_within_half_a_percent_of_a_finer_one() {
     fine_cfg.run.inner_dt = 8e-6;
     let (_, fine) = passage(fine_cfg, 15);
     let (a, b) = (coarse.peak_displacement(), fine.peak_displacement());
-    println!("peak crosstie-15 displacement: default {:.5} mm, fine {:.5} mm, change {:.4} %", a * 1e3, b * 1e3, 100.0 * (a / b - 1.0).abs());
+    println!(
+        "peak crosstie-15 displacement: default {:.5} mm, fine {:.5} mm, change {:.4} %",
+        a * 1e3,
+        b * 1e3,
+        100.0 * (a / b - 1.0).abs()
+    );
     assert!((a / b - 1.0).abs() < 0.005, "{a} vs {b}");
 }
 

@@ -19,7 +19,11 @@ fn wheel_load_at_rest_deflects_the_rail_as_the_winkler_beam_within_2_percent() {
     let track = zhai_winkler_track(60);
     let wheel_load = 100e3;
     let w = Winkler::new(&track, wheel_load);
-    assert!((w.max_deflection() - 1.230e-3).abs() < 0.005e-3, "worked example: {}", w.max_deflection());
+    assert!(
+        (w.max_deflection() - 1.230e-3).abs() < 0.005e-3,
+        "worked example: {}",
+        w.max_deflection()
+    );
     let mut m = common::standing_load(track, 30, 2.0 * wheel_load);
     // Let the damped track settle under the suddenly applied load: 0.8 s, checked against 0.6 s.
     let mut w_mid = 0.0;
@@ -31,20 +35,49 @@ fn wheel_load_at_rest_deflects_the_rail_as_the_winkler_beam_within_2_percent() {
         }
     }
     let w0 = -m.rail_displacement(30).unwrap();
-    println!("rail deflection under the load {:.4} mm, Winkler {:.4} mm", w0 * 1e3, w.max_deflection() * 1e3);
-    assert!((w0 / w_mid - 1.0).abs() < 1e-4, "not settled: {w_mid} -> {w0}");
-    assert!((w0 / w.max_deflection() - 1.0).abs() < 0.02, "{w0} vs {}", w.max_deflection());
+    println!(
+        "rail deflection under the load {:.4} mm, Winkler {:.4} mm",
+        w0 * 1e3,
+        w.max_deflection() * 1e3
+    );
+    assert!(
+        (w0 / w_mid - 1.0).abs() < 1e-4,
+        "not settled: {w_mid} -> {w0}"
+    );
+    assert!(
+        (w0 / w.max_deflection() - 1.0).abs() < 0.02,
+        "{w0} vs {}",
+        w.max_deflection()
+    );
     // Shape: deflection one and two spacings away.
     for k in [1usize, 2] {
         let num = -m.rail_displacement(30 + k).unwrap();
         let ana = w.deflection(k as f64 * 0.6);
-        println!("  at {k} spacing(s): {:.4} mm vs {:.4} mm", num * 1e3, ana * 1e3);
-        assert!((num - ana).abs() < 0.02 * w.max_deflection(), "{num} vs {ana}");
+        println!(
+            "  at {k} spacing(s): {:.4} mm vs {:.4} mm",
+            num * 1e3,
+            ana * 1e3
+        );
+        assert!(
+            (num - ana).abs() < 0.02 * w.max_deflection(),
+            "{num} vs {ana}"
+        );
     }
     // Equilibrium: the seat reactions carry the wheel load.
     let total: f64 = (1..=60).map(|i| m.rail_seat_force(i).unwrap()).sum();
-    assert!((total / wheel_load - 1.0).abs() < 1e-4, "sum of seat forces {total}");
+    assert!(
+        (total / wheel_load - 1.0).abs() < 1e-4,
+        "sum of seat forces {total}"
+    );
     let seat = m.rail_seat_force(30).unwrap();
-    println!("seat load under the wheel {:.0} N, Winkler P*beta*a/2 = {:.0} N", seat, w.seat_load());
-    assert!((seat / w.seat_load() - 1.0).abs() < 0.02, "{seat} vs {}", w.seat_load());
+    println!(
+        "seat load under the wheel {:.0} N, Winkler P*beta*a/2 = {:.0} N",
+        seat,
+        w.seat_load()
+    );
+    assert!(
+        (seat / w.seat_load() - 1.0).abs() < 0.02,
+        "{seat} vs {}",
+        w.seat_load()
+    );
 }
