@@ -37,11 +37,12 @@ fn main() {
         .iter()
         .copied()
         .fold(f64::INFINITY, f64::min);
-    let fmax = rec
+    // Seat load = -(pad force on the tie), largest compression.
+    let fmax = -rec
         .rail_seat_force
         .iter()
         .copied()
-        .fold(f64::NEG_INFINITY, f64::max);
+        .fold(f64::INFINITY, f64::min);
     println!(
         "n_ties {n_ties} epb {epb} dt {dt:e} loads {loads}: peak tie {tie} disp {:.6} mm, acc [{amin:.3}, {amax:.3}] m/s2, seat {fmax:.0} N, wall {wall:.3} s",
         rec.peak_displacement() * 1e3

@@ -4,9 +4,10 @@
 //! beam (Hermite finite elements), three-layer discrete supports, and a coupling port where one
 //! crosstie's support is replaced by an input force F_a.
 //!
-//! Conventions (docs/track.md): SI units; displacements, velocities, accelerations and forces
-//! positive upward; contact and rail-seat forces positive in compression; track displacements
-//! from the unloaded track, vehicle displacements from static equilibrium.
+//! Conventions (docs/conventions.md, docs/track.md): SI units; displacements, velocities,
+//! accelerations and forces positive upward (only the Hertz contact force P is a compression,
+//! positive); track displacements from the unloaded track, vehicle displacements from static
+//! equilibrium.
 //!
 //! ```
 //! use fmu_track::{ModelConfig, TrainTrackModel};

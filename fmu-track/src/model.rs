@@ -1,8 +1,9 @@
 //! The assembled train–track system: rail beam + lumped supports + train, the coupling port at
 //! one crosstie, sub-stepped time integration and on-demand observables.
 //!
-//! Sign convention: every displacement, velocity, acceleration and force is positive UPWARD,
-//! except the contact forces P and the rail-seat forces, which are positive in compression.
+//! Sign convention (docs/conventions.md): every displacement, velocity, acceleration and force is
+//! positive UPWARD; the only exception is the Hertz contact force P ([`TrainTrackModel::contact_force`]),
+//! a compression, positive when the wheel presses on the rail.
 //! Track DOFs are measured from the unloaded track (no train, self-weight already carried),
 //! vehicle DOFs from their static equilibrium on a rigid smooth rail: at t = 0 with all wheels
 //! off the span the state is all zeros and exactly in equilibrium.
@@ -678,22 +679,24 @@ impl TrainTrackModel {
             .map(|(fp, fb)| (fp - fb) / self.sys.config.track.half_tie_mass)
     }
 
-    /// Rail-seat reaction at crosstie `tie` (N, compression +): −[k_p(z_r − z_s) + c_p(ż_r − ż_s)].
+    /// Rail-seat force at crosstie `tie` (N): the pad's force on the crosstie, up +,
+    /// F_tie = k_p(z_r − z_s) + c_p(ż_r − ż_s) (the pad unit's F_tie, docs/conventions.md);
+    /// negative while the seat carries load. The seed paper's "crosstie reaction force" is −F_tie.
     pub fn rail_seat_force(&self, tie: usize) -> Option<f64> {
-        self.pad_and_ballast_forces(tie).map(|(fp, _)| -fp)
+        self.pad_and_ballast_forces(tie).map(|(fp, _)| fp)
     }
 
-    /// Wheel–rail contact force P of wheel `wheel` (0-based, front first) (N, compression +).
+    /// Hertz contact force P of wheel `wheel` (0-based, front first) (N, compression +, ≥ 0).
+    pub fn contact_force(&self, wheel: usize) -> Option<f64> {
+        let x_front = self.sys.first_axle_position(self.state.t);
+        (wheel < self.sys.wheels.len())
+            .then(|| self.sys.wheel_contact(wheel, x_front, &self.state.x).0)
+    }
+
+    /// Wheel–rail force on the rail from wheel `wheel` (N, up +): −P ≤ 0 (house convention: a
+    /// wheel load on the rail is negative). Outside the span it acts on the rigid rail.
     pub fn wheel_rail_force(&self, wheel: usize) -> Option<f64> {
-        (wheel < self.sys.wheels.len()).then(|| {
-            self.sys
-                .wheel_contact(
-                    wheel,
-                    self.sys.first_axle_position(self.state.t),
-                    &self.state.x,
-                )
-                .0
-        })
+        self.contact_force(wheel).map(|p| -p)
     }
 
     /// Car body bounce (m/s², up +) and pitch (rad/s², nose up +) accelerations of car `car`

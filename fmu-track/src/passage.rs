@@ -13,7 +13,7 @@ pub struct PassageRecord {
     pub tie_displacement: Vec<f64>,
     /// Crosstie acceleration (m/s², up +).
     pub tie_acceleration: Vec<f64>,
-    /// Rail-seat force (N, compression +).
+    /// Rail-seat force: pad force on the crosstie (N, up +; negative under load).
     pub rail_seat_force: Vec<f64>,
     /// Rail displacement at the crosstie (m, up +).
     pub rail_displacement: Vec<f64>,

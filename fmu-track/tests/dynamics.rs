@@ -131,7 +131,7 @@ fn restoring_a_saved_state_reproduces_the_trajectory_bit_for_bit() {
             m.advance(t, 1e-3, -25e3 + 100.0 * k as f64, -3e4).unwrap();
             out.push(m.coupled_rail_displacement().unwrap().to_bits());
             out.push(m.coupled_rail_velocity().unwrap().to_bits());
-            out.push(m.wheel_rail_force(0).unwrap().to_bits());
+            out.push(m.contact_force(0).unwrap().to_bits());
         }
         out
     };

@@ -42,13 +42,14 @@ fn crosstie_15_shows_32_axle_peaks_and_the_axle_passing_lines() {
         .iter()
         .copied()
         .fold(f64::INFINITY, f64::min);
-    let fmax = rec
+    // Seat load = -(pad force on the tie), largest compression.
+    let fmax = -rec
         .rail_seat_force
         .iter()
         .copied()
-        .fold(f64::NEG_INFINITY, f64::max);
+        .fold(f64::INFINITY, f64::min);
     println!(
-        "crosstie-15 acceleration {amin:.3} .. {amax:.3} m/s^2; peak rail-seat force {fmax:.0} N"
+        "crosstie-15 acceleration {amin:.3} .. {amax:.3} m/s^2; peak rail-seat load {fmax:.0} N"
     );
     // Heavier power-car axles (22.7 t vs 16 t) deflect the track more, roughly in proportion.
     let ratio = pc_max / co_max;

@@ -64,12 +64,12 @@ fn wheel_load_at_rest_deflects_the_rail_as_the_winkler_beam_within_2_percent() {
         );
     }
     // Equilibrium: the seat reactions carry the wheel load.
-    let total: f64 = (1..=60).map(|i| m.rail_seat_force(i).unwrap()).sum();
+    let total: f64 = (1..=60).map(|i| -m.rail_seat_force(i).unwrap()).sum();
     assert!(
         (total / wheel_load - 1.0).abs() < 1e-4,
         "sum of seat forces {total}"
     );
-    let seat = m.rail_seat_force(30).unwrap();
+    let seat = -m.rail_seat_force(30).unwrap();
     println!(
         "seat load under the wheel {:.0} N, Winkler P*beta*a/2 = {:.0} N",
         seat,
