@@ -10,7 +10,7 @@
 //!   `u_t = −(F_t + c_t v_t)/k_t` (gross sliding);
 //! - force on j: `F = f_n n + F_t`; on i: `−F`. `m* = m_i m_j/(m_i + m_j)` (kg).
 
-use crate::math::Vec3;
+use crate::math::{Mat3, Vec3};
 use crate::narrow_phase::PlaneCache;
 use serde::{Deserialize, Serialize};
 
@@ -144,6 +144,45 @@ pub fn contact_force(
     h.overlap = overlap;
     h.normal_force = fn_;
     normal * fn_ + ft
+}
+
+/// Rocking and twisting dashpot of a face contact: moment on body j (N·m).
+///
+/// A single contact point gives a face contact its elastic rocking stiffness (the depth-weighted
+/// point moves with the tilt) but no rocking damping, since the point is the rocking pivot, and
+/// no resistance to twisting about the normal; a distributed patch would damp both through its
+/// extent. With `A` the patch second-moment tensor (m², tangent plane), the rocking stiffness
+/// about a tangent axis `u` is `k_n (tr A − uᵀAu)`; the dashpot uses the same ratio ζ:
+/// `M = −2ζ √(k_n J*) √B ω_⊥ − 2ζ √(k_t J* tr A) (ω·n) n`, `B = tr(A) P − A` (P the tangent
+/// projector), `ω` the angular velocity of j relative to i, `J*` the reduced smallest principal
+/// moment (kg·m²). It vanishes for vertex and edge contacts (`A = 0`) and does not resist
+/// rotation about the line of a line contact (toppling stays free).
+#[inline]
+pub fn rocking_damping(p: &ContactParams, n: Vec3, patch: &Mat3, w_rel: Vec3, j_eff: f64) -> Vec3 {
+    let tr = patch.trace();
+    if !(tr > 0.0) {
+        return Vec3::ZERO;
+    }
+    let t1 = n.any_perpendicular();
+    let t2 = n.cross(t1);
+    // B in the tangent basis
+    let a11 = t1.dot(patch.mul_vec(t1));
+    let a22 = t2.dot(patch.mul_vec(t2));
+    let a12 = t1.dot(patch.mul_vec(t2));
+    let (b11, b22, b12) = (tr - a11, tr - a22, -a12);
+    // square root of the 2×2 PSD matrix: (B + √det I) / √(tr B + 2√det)
+    let det = (b11 * b22 - b12 * b12).max(0.0).sqrt();
+    let den = (b11 + b22 + 2.0 * det).max(0.0).sqrt();
+    if !(den > 0.0) {
+        return Vec3::ZERO;
+    }
+    let (s11, s22, s12) = ((b11 + det) / den, (b22 + det) / den, b12 / den);
+    let (w1, w2) = (w_rel.dot(t1), w_rel.dot(t2));
+    let c = 2.0 * p.damping_ratio * (p.normal_stiffness * j_eff).sqrt();
+    let m1 = -c * (s11 * w1 + s12 * w2);
+    let m2 = -c * (s12 * w1 + s22 * w2);
+    let c_w = 2.0 * p.damping_ratio * (p.shear_stiffness * tr * j_eff).sqrt();
+    t1 * m1 + t2 * m2 - n * (c_w * w_rel.dot(n))
 }
 
 /// Clears the force-carrying part of a history when the bodies separate (keeps the plane cache).

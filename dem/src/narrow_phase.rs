@@ -34,6 +34,11 @@ pub struct ContactGeometry {
     pub overlap: f64,
     /// Contact point (m).
     pub point: Vec3,
+    /// Depth-weighted second-moment tensor of the contact patch about the point, projected on
+    /// the tangent plane (m²): `A = Σ w d dᵀ / Σ w`, `d` the tangential offset of each patch
+    /// point; zero for vertex, edge and sphere contacts. Sets the rocking/twisting damper of face
+    /// contacts (see `contact_law::rocking_damping`).
+    pub patch: Mat3,
 }
 
 /// Which feature pair defines the common plane of a polyhedron pair (cached between steps).
@@ -90,6 +95,7 @@ pub fn sphere_sphere(xi: Vec3, ri: f64, xj: Vec3, rj: f64) -> Option<ContactGeom
         normal,
         overlap,
         point: xi + normal * (ri - 0.5 * overlap),
+        patch: Mat3::ZERO,
     })
 }
 
@@ -106,6 +112,7 @@ pub fn sphere_plane(x: Vec3, r: f64, p: Vec3, nw: Vec3) -> Option<ContactGeometr
         normal: -nw,
         overlap,
         point: x - nw * (r - 0.5 * overlap),
+        patch: Mat3::ZERO,
     })
 }
 
@@ -135,13 +142,25 @@ pub fn polyhedron_plane(
     if max_depth <= 0.0 {
         return None;
     }
-    let c = pose.to_world(acc * (1.0 / wsum));
+    let cl = acc * (1.0 / wsum);
+    let mut m2 = Mat3::ZERO;
+    for v in &poly.vertices {
+        let depth = -(base + nl.dot(*v));
+        if depth > 0.0 {
+            let d = pose.r.mul_vec(*v - cl);
+            let d = d - nw * d.dot(nw);
+            m2 = m2.add(&Mat3::outer(d, d).scale(depth));
+        }
+    }
+    let patch = m2.scale(pose.s * pose.s / wsum);
+    let c = pose.to_world(cl);
     // project onto the wall plane, then half the overlap into the wall side of the particle
     let c_on_wall = c - nw * (c - p).dot(nw);
     Some(ContactGeometry {
         normal: -nw,
         overlap: max_depth,
         point: c_on_wall + nw * (0.5 * max_depth),
+        patch,
     })
 }
 
@@ -244,6 +263,7 @@ pub fn polyhedron_sphere(
         normal,
         overlap,
         point: qw - normal * (0.5 * overlap),
+        patch: Mat3::ZERO,
     })
 }
 
@@ -285,15 +305,33 @@ struct Best {
     overlap: f64,
     normal: Vec3,
     feature: Feature,
+    face_overlap: f64,
+    face_normal: Vec3,
+    face_feature: Feature,
 }
 
 impl Best {
+    fn new() -> Self {
+        Best {
+            overlap: f64::INFINITY,
+            normal: Vec3::ZERO,
+            feature: Feature::None,
+            face_overlap: f64::INFINITY,
+            face_normal: Vec3::ZERO,
+            face_feature: Feature::None,
+        }
+    }
     #[inline]
     fn offer(&mut self, overlap: f64, normal: Vec3, feature: Feature) {
         if overlap < self.overlap {
             self.overlap = overlap;
             self.normal = normal;
             self.feature = feature;
+        }
+        if !matches!(feature, Feature::Edges(..)) && overlap < self.face_overlap {
+            self.face_overlap = overlap;
+            self.face_normal = normal;
+            self.face_feature = feature;
         }
     }
 }
@@ -410,11 +448,7 @@ pub fn polyhedron_polyhedron(
     let mut fb = [Vec3::ZERO; 2 * MAX_VERTICES];
     world_face_normals(a, pa, &mut fa);
     world_face_normals(b, pb, &mut fb);
-    let mut best = Best {
-        overlap: f64::INFINITY,
-        normal: Vec3::ZERO,
-        feature: Feature::None,
-    };
+    let mut best = Best::new();
     if have_axis && cache.touching {
         local_search(a, pa, &fa, b, pb, &fb, cache.normal, &mut best);
     } else {
@@ -435,13 +469,14 @@ pub fn polyhedron_polyhedron(
     }
     cache.touching = true;
     let n = best.normal;
-    let point = contact_point(a, pa, &fa, b, pb, &fb, &best);
+    let (point, patch) = contact_point(a, pa, &fa, b, pb, &fb, &best);
     let s_a = support_max(a, pa, n);
     let mid = s_a - 0.5 * best.overlap;
     Some(ContactGeometry {
         normal: n,
         overlap: best.overlap,
         point: point - n * (n.dot(point) - mid),
+        patch,
     })
 }
 
@@ -602,7 +637,7 @@ fn face_contact_point(
     inc: &ConvexPolyhedron,
     pi: &Pose,
     fi: &[Vec3],
-) -> Vec3 {
+) -> (Vec3, Mat3) {
     // incident face: most anti-parallel to nref
     let mut g_best = 0;
     let mut dmin = f64::INFINITY;
@@ -640,7 +675,17 @@ fn face_contact_point(
         }
     }
     if wsum > 0.0 {
-        return acc * (1.0 / wsum);
+        let c = acc * (1.0 / wsum);
+        let mut m2 = Mat3::ZERO;
+        for p in &poly[..n] {
+            let depth = plane - nref.dot(*p);
+            if depth > 0.0 {
+                let d = *p - c;
+                let d = d - nref * d.dot(nref);
+                m2 = m2.add(&Mat3::outer(d, d).scale(depth));
+            }
+        }
+        return (c, m2.scale(1.0 / wsum));
     }
     // fallback: deepest vertex of the incident body
     let nl = pi.r.tr_mul_vec(nref);
@@ -653,7 +698,7 @@ fn face_contact_point(
             best = *v;
         }
     }
-    pi.to_world(best)
+    (pi.to_world(best), Mat3::ZERO)
 }
 
 /// Closest points of segments p0p1 and q0q1; returns their midpoint.
@@ -692,21 +737,35 @@ fn contact_point(
     pb: &Pose,
     fb: &[Vec3],
     best: &Best,
-) -> Vec3 {
+) -> (Vec3, Mat3) {
+    let face = |feature: Feature, n: Vec3| match feature {
+        Feature::FaceA(f) => Some(face_contact_point(a, pa, f as usize, n, b, pb, fb)),
+        Feature::FaceB(g) => Some(face_contact_point(b, pb, g as usize, -n, a, pa, fa)),
+        _ => None,
+    };
     match best.feature {
-        Feature::FaceA(f) => face_contact_point(a, pa, f as usize, best.normal, b, pb, fb),
-        Feature::FaceB(g) => face_contact_point(b, pb, g as usize, -best.normal, a, pa, fa),
         Feature::Edges(ea, eb) => {
             let e1 = &a.edges[ea as usize];
             let e2 = &b.edges[eb as usize];
-            segment_midpoint(
+            let edge_point = segment_midpoint(
                 pa.to_world(a.vertices[e1.a as usize]),
                 pa.to_world(a.vertices[e1.b as usize]),
                 pb.to_world(b.vertices[e2.a as usize]),
                 pb.to_world(b.vertices[e2.b as usize]),
-            )
+            );
+            // An edge lying on a face ties with that face: blend towards the face patch while
+            // the best face overlap is within a factor 2 of the edge overlap (continuous).
+            let ratio = best.face_overlap / best.overlap;
+            let t = ((ratio - 1.2) / 0.8).clamp(0.0, 1.0);
+            let w = t * t * (3.0 - 2.0 * t);
+            if w < 1.0 {
+                if let Some((fp, patch)) = face(best.face_feature, best.face_normal) {
+                    return (fp * (1.0 - w) + edge_point * w, patch.scale(1.0 - w));
+                }
+            }
+            (edge_point, Mat3::ZERO)
         }
-        _ => (pa.x + pb.x) * 0.5,
+        f => face(f, best.normal).unwrap_or(((pa.x + pb.x) * 0.5, Mat3::ZERO)),
     }
 }
 

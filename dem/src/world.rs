@@ -8,7 +8,7 @@
 
 use crate::body::{BodyId, BodyProps, BodySpec, Motion, PointLoad, ShapeId, Wall};
 use crate::broad_phase::build_candidates;
-use crate::contact_law::{contact_force, release, ContactHistory, ContactTable};
+use crate::contact_law::{contact_force, release, rocking_damping, ContactHistory, ContactTable};
 use crate::error::DemError;
 use crate::integrator::{drift, half_kick, local_damping, world_inertia_mul};
 use crate::math::{Mat3, Quat, Vec3};
@@ -21,6 +21,9 @@ use crate::shape::Shape;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
+
+/// Smallest chunk of bodies or pairs handed to one rayon task.
+const PAR_MIN_LEN: usize = 512;
 
 /// Simulation settings.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -268,10 +271,24 @@ impl Ctx<'_> {
         let f = contact_force(params, g.normal, g.overlap, vj - vi, m_eff, dt, h);
         h.point = g.point;
         h.plane.normal = g.normal;
+        let mut torque_i = ri.cross(-f);
+        let mut torque_j = rj.cross(f);
+        if params.damping_ratio > 0.0 && g.patch.trace() > 0.0 {
+            let j_eff = 1.0 / (pi.inv_inertia.max_abs() + pj.inv_inertia.max_abs());
+            let m = rocking_damping(
+                params,
+                g.normal,
+                &g.patch,
+                self.angular_velocity[j] - self.angular_velocity[i],
+                j_eff,
+            );
+            torque_j += m;
+            torque_i -= m;
+        }
         PairOut {
             force: f,
-            torque_i: ri.cross(-f),
-            torque_j: rj.cross(f),
+            torque_i,
+            torque_j,
         }
     }
 
@@ -312,10 +329,13 @@ impl Ctx<'_> {
         let f = contact_force(params, g.normal, g.overlap, -vb, p.mass, dt, h);
         h.point = g.point;
         h.plane.normal = g.normal;
-        WallOut {
-            force: -f,
-            torque: r.cross(-f),
+        let mut torque = r.cross(-f);
+        if params.damping_ratio > 0.0 && g.patch.trace() > 0.0 {
+            let j_eff = 1.0 / p.inv_inertia.max_abs();
+            // moment on the wall for relative spin −ω_b; the body gets the opposite
+            torque -= rocking_damping(params, g.normal, &g.patch, -self.angular_velocity[b], j_eff);
         }
+        WallOut { force: -f, torque }
     }
 }
 
@@ -809,6 +829,7 @@ impl World {
             .rotation
             .par_iter_mut()
             .zip(self.state.orientation.par_iter())
+            .with_min_len(PAR_MIN_LEN)
             .for_each(|(r, q)| *r = q.to_matrix());
     }
 
@@ -967,18 +988,21 @@ impl World {
             pairs
                 .par_iter_mut()
                 .zip(geometry.par_iter_mut())
+                .with_min_len(PAR_MIN_LEN)
                 .for_each(|(p, g)| {
                     *g = ctx.pair_geometry(p.i as usize, p.j as usize, &mut p.history)
                 });
             wall_pairs
                 .par_iter_mut()
                 .zip(wall_geometry.par_iter_mut())
+                .with_min_len(PAR_MIN_LEN)
                 .for_each(|(p, g)| *g = ctx.wall_geometry(p.i as usize, p.j as usize));
             let t1 = Instant::now();
             pairs
                 .par_iter_mut()
                 .zip(pair_out.par_iter_mut())
                 .zip(geometry.par_iter())
+                .with_min_len(PAR_MIN_LEN)
                 .for_each(|((p, out), g)| {
                     *out = ctx.pair_law(p.i as usize, p.j as usize, *g, &mut p.history, dt_shear)
                 });
@@ -986,6 +1010,7 @@ impl World {
                 .par_iter_mut()
                 .zip(wall_out.par_iter_mut())
                 .zip(wall_geometry.par_iter())
+                .with_min_len(PAR_MIN_LEN)
                 .for_each(|((p, out), g)| {
                     *out = ctx.wall_law(p.i as usize, p.j as usize, *g, &mut p.history, dt_shear)
                 });
@@ -996,6 +1021,7 @@ impl World {
             pairs
                 .par_iter_mut()
                 .zip(pair_out.par_iter_mut())
+                .with_min_len(PAR_MIN_LEN)
                 .for_each(|(p, out)| {
                     let (i, j) = (p.i as usize, p.j as usize);
                     let g = ctx.pair_geometry(i, j, &mut p.history);
@@ -1004,6 +1030,7 @@ impl World {
             wall_pairs
                 .par_iter_mut()
                 .zip(wall_out.par_iter_mut())
+                .with_min_len(PAR_MIN_LEN)
                 .for_each(|(p, out)| {
                     let (b, w) = (p.i as usize, p.j as usize);
                     let g = ctx.wall_geometry(b, w);
@@ -1029,6 +1056,7 @@ impl World {
             .zip(torque.par_iter_mut())
             .zip(contact_force.par_iter_mut())
             .zip(contact_torque.par_iter_mut())
+            .with_min_len(PAR_MIN_LEN)
             .enumerate()
             .map(|(b, (((f_out, t_out), cf), ct))| {
                 let mut f = Vec3::ZERO;
@@ -1083,6 +1111,21 @@ impl World {
 
     /// Advances one time step.
     pub fn step(&mut self) -> Result<(), DemError> {
+        self.run(1)
+    }
+
+    /// Advances `n` steps. The loop runs inside one rayon scope so that the parallel stages of
+    /// small worlds do not pay a thread hand-over per stage.
+    pub fn run(&mut self, n: u64) -> Result<(), DemError> {
+        rayon::scope(|_| {
+            for _ in 0..n {
+                self.step_inner()?;
+            }
+            Ok(())
+        })
+    }
+
+    fn step_inner(&mut self) -> Result<(), DemError> {
         self.prepare()?;
         let dt = self.config.time_step;
         let h = 0.5 * dt;
@@ -1104,6 +1147,7 @@ impl World {
                 .zip(velocity.par_iter_mut())
                 .zip(angular_velocity.par_iter_mut())
                 .zip(self.scratch.rotation.par_iter_mut())
+                .with_min_len(PAR_MIN_LEN)
                 .enumerate()
                 .for_each(|(b, ((((x, q), v), w), r))| {
                     let p = &props[b];
@@ -1122,6 +1166,7 @@ impl World {
             let props = &self.props;
             (0..props.len())
                 .into_par_iter()
+                .with_min_len(PAR_MIN_LEN)
                 .map(|b| {
                     let p = &props[b];
                     let mut d = (st.position[b] - st.verlet_position[b]).norm();
@@ -1152,6 +1197,7 @@ impl World {
             velocity
                 .par_iter_mut()
                 .zip(angular_velocity.par_iter_mut())
+                .with_min_len(PAR_MIN_LEN)
                 .enumerate()
                 .for_each(|(b, (v, w))| {
                     half_kick(&props[b], &rotation[b], force[b], torque[b], h, v, w);
@@ -1161,6 +1207,7 @@ impl World {
             .state
             .velocity
             .par_iter()
+            .with_min_len(PAR_MIN_LEN)
             .map(|v| v.norm_squared())
             .reduce(|| 0.0, f64::max);
         self.profile.integration += t2.elapsed().as_secs_f64();
@@ -1192,14 +1239,6 @@ impl World {
                     });
                 }
             }
-        }
-        Ok(())
-    }
-
-    /// Advances `n` steps.
-    pub fn run(&mut self, n: u64) -> Result<(), DemError> {
-        for _ in 0..n {
-            self.step()?;
         }
         Ok(())
     }
