@@ -1,4 +1,4 @@
-//! Writes the built-in ACELA preset as a TOML train file (data/acela.toml is made this way).
+//! Writes the built-in ACELA preset as a TOML train file (resources/acela.toml is made this way; it is packed into the FMU).
 fn main() {
     let header =
         "# ACELA Express (first generation) train file, fmu-track schema (docs/track.md).\n\

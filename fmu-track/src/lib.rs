@@ -24,6 +24,7 @@ pub mod analysis;
 pub mod analytic;
 pub mod banded;
 pub mod error;
+pub mod fmi;
 pub mod integrator;
 pub mod irregularity;
 pub mod model;

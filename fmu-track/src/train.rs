@@ -420,7 +420,7 @@ mod tests {
 
     #[test]
     fn shipped_acela_file_equals_the_preset() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/acela.toml");
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("resources/acela.toml");
         let t = TrainSpec::from_file(&path).unwrap();
         assert_eq!(t, TrainSpec::acela());
     }
