@@ -1,0 +1,694 @@
+//! FMU import: unzip a `.fmu` into a private temporary folder, read its `modelDescription.xml`
+//! ([`fmi::description`]), load `binaries/linux64/<modelIdentifier>.so` ([`fmi::import::Library`])
+//! and call the model through the safe [`Instance`] wrapper.
+//!
+//! Nothing here knows any particular model: every FMI 2.0 Co-Simulation FMU for linux64 that
+//! exports the standard functions can be imported.
+
+use fmi::description::{ModelDescription, ScalarVariable};
+use fmi::import::Library;
+use fmi::types::*;
+use fmi::{Causality, VarType};
+use std::collections::HashMap;
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+/// Why an FMU could not be imported or one of its calls failed.
+#[derive(Debug, thiserror::Error)]
+pub enum FmuError {
+    /// The file is missing or unreadable.
+    #[error("FMU {path}: {message}")]
+    File {
+        /// The `.fmu` path.
+        path: PathBuf,
+        /// What went wrong.
+        message: String,
+    },
+    /// `modelDescription.xml` is missing or does not satisfy the standard.
+    #[error("FMU {path}: modelDescription.xml: {message}")]
+    Description {
+        /// The `.fmu` path.
+        path: PathBuf,
+        /// What went wrong.
+        message: String,
+    },
+    /// The binary could not be loaded.
+    #[error("FMU {path}: {source}")]
+    Binary {
+        /// The `.fmu` path.
+        path: PathBuf,
+        /// The loader's error.
+        source: fmi::import::ImportError,
+    },
+    /// An `fmi2*` call returned `fmi2Discard`, `fmi2Error` or `fmi2Fatal` (or instantiation failed).
+    #[error("unit '{instance}': {function} returned {status}{}", format_messages(messages))]
+    Call {
+        /// Instance name.
+        instance: String,
+        /// The FMI function.
+        function: &'static str,
+        /// The status it returned.
+        status: Status,
+        /// Messages the FMU logged during the call.
+        messages: Vec<String>,
+    },
+    /// A request the FMU cannot serve (capability flag false, wrong variable type, ...).
+    #[error("unit '{instance}': {message}")]
+    Unsupported {
+        /// Instance name.
+        instance: String,
+        /// What is missing.
+        message: String,
+    },
+}
+
+fn format_messages(messages: &[String]) -> String {
+    if messages.is_empty() {
+        String::new()
+    } else {
+        format!("; the FMU logged: {}", messages.join(" | "))
+    }
+}
+
+/// A variable of an FMU, resolved from its description.
+#[derive(Debug, Clone)]
+pub struct VariableInfo {
+    /// Name as in the description.
+    pub name: String,
+    /// Value reference.
+    pub value_reference: u32,
+    /// Base type.
+    pub ty: VarType,
+    /// Causality (standard default applied).
+    pub causality: Causality,
+    /// 1-based index in `ModelVariables`.
+    pub index: usize,
+    /// For outputs: the 1-based indices of the variables it depends on directly; `None` if the
+    /// description gives no `dependencies` attribute (then it depends on every input).
+    pub dependencies: Option<Vec<usize>>,
+    /// `start` as written.
+    pub start: Option<String>,
+}
+
+/// An unpacked, parsed and loaded FMU; instances share it.
+pub struct Fmu {
+    /// The `.fmu` file.
+    pub path: PathBuf,
+    /// The parsed description.
+    pub description: ModelDescription,
+    /// The `CoSimulation` model identifier.
+    pub model_identifier: String,
+    /// Every variable, in description order.
+    pub variables: Vec<VariableInfo>,
+    by_name: HashMap<String, usize>,
+    library: Library,
+    resource_uri: String,
+    _dir: tempfile::TempDir,
+}
+
+impl std::fmt::Debug for Fmu {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Fmu")
+            .field("path", &self.path)
+            .field("model_identifier", &self.model_identifier)
+            .finish()
+    }
+}
+
+impl Fmu {
+    /// Unzips, parses and loads an FMU; checks the FMI version, the `CoSimulation` element, the
+    /// variables (unique names, a type each, valid causalities), and the binary's version.
+    pub fn load(path: &Path) -> Result<Arc<Fmu>, FmuError> {
+        let file_err = |message: String| FmuError::File {
+            path: path.to_path_buf(),
+            message,
+        };
+        let desc_err = |message: String| FmuError::Description {
+            path: path.to_path_buf(),
+            message,
+        };
+        let file = std::fs::File::open(path).map_err(|e| file_err(format!("cannot open: {e}")))?;
+        let mut archive =
+            zip::ZipArchive::new(file).map_err(|e| file_err(format!("not a zip archive: {e}")))?;
+        let dir = tempfile::Builder::new()
+            .prefix("master-fmu-")
+            .tempdir()
+            .map_err(|e| file_err(format!("cannot create a temporary folder: {e}")))?;
+        archive
+            .extract(dir.path())
+            .map_err(|e| file_err(format!("cannot unzip: {e}")))?;
+        let xml_path = dir.path().join("modelDescription.xml");
+        let xml = std::fs::read_to_string(&xml_path)
+            .map_err(|e| desc_err(format!("missing or unreadable: {e}")))?;
+        let description = ModelDescription::parse(&xml).map_err(|e| desc_err(e.to_string()))?;
+        let cs = description.co_simulation.as_ref().ok_or_else(|| {
+            desc_err("no CoSimulation element (only FMI 2.0 Co-Simulation FMUs are supported)".into())
+        })?;
+        if cs.model_identifier.is_empty() {
+            return Err(desc_err("CoSimulation/@modelIdentifier is empty".into()));
+        }
+        if cs.needs_execution_tool {
+            return Err(desc_err(
+                "needsExecutionTool=\"true\": tool-coupling FMUs are not supported".into(),
+            ));
+        }
+        if description.guid.is_empty() {
+            return Err(desc_err("guid is empty".into()));
+        }
+        let model_identifier = cs.model_identifier.clone();
+        let mut variables = Vec::new();
+        let mut by_name = HashMap::new();
+        let mut by_index: HashMap<usize, usize> = HashMap::new();
+        for (i, v) in description.model_variables.variables.iter().enumerate() {
+            let info = variable_info(v, i + 1).map_err(desc_err)?;
+            if by_name.insert(info.name.clone(), variables.len()).is_some() {
+                return Err(desc_err(format!("duplicate variable name '{}'", info.name)));
+            }
+            by_index.insert(i + 1, variables.len());
+            variables.push(info);
+        }
+        for unknown in &description.model_structure.outputs.unknowns {
+            let deps = unknown
+                .dependency_indices()
+                .map_err(|e| desc_err(e.to_string()))?;
+            let Some(&k) = by_index.get(&unknown.index) else {
+                return Err(desc_err(format!(
+                    "ModelStructure/Outputs/Unknown index {} names no variable",
+                    unknown.index
+                )));
+            };
+            variables[k].dependencies = deps;
+        }
+        let binary = dir
+            .path()
+            .join("binaries")
+            .join("linux64")
+            .join(format!("{model_identifier}.so"));
+        if !binary.is_file() {
+            return Err(file_err(format!(
+                "has no binary binaries/linux64/{model_identifier}.so for this platform"
+            )));
+        }
+        // SAFETY: the archive declares itself an FMI 2.0 FMU; loading runs its initialisers.
+        let library = unsafe { Library::load(&binary) }.map_err(|source| FmuError::Binary {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        // SAFETY: fmi2GetVersion/fmi2GetTypesPlatform return static strings per the standard.
+        let version = unsafe { cstr((library.functions.fmi2GetVersion)()) };
+        if version != "2.0" {
+            return Err(file_err(format!(
+                "binary reports FMI version '{version}', expected '2.0'"
+            )));
+        }
+        let platform = unsafe { cstr((library.functions.fmi2GetTypesPlatform)()) };
+        if platform != "default" {
+            return Err(file_err(format!(
+                "binary reports types platform '{platform}', expected 'default'"
+            )));
+        }
+        let resources = dir.path().join("resources");
+        let resource_uri = format!("file://{}", resources.display());
+        Ok(Arc::new(Fmu {
+            path: path.to_path_buf(),
+            description,
+            model_identifier,
+            variables,
+            by_name,
+            library,
+            resource_uri,
+            _dir: dir,
+        }))
+    }
+
+    /// The `CoSimulation` capability flags.
+    pub fn capabilities(&self) -> &fmi::description::CoSimulation {
+        self.description
+            .co_simulation
+            .as_ref()
+            .expect("checked in Fmu::load")
+    }
+
+    /// The variable with this name.
+    pub fn variable(&self, name: &str) -> Option<&VariableInfo> {
+        self.by_name.get(name).map(|&i| &self.variables[i])
+    }
+
+    /// The variable names closest to `name` (edit distance), best first.
+    pub fn suggest(&self, name: &str) -> Option<&str> {
+        closest(name, self.variables.iter().map(|v| v.name.as_str()))
+    }
+
+    /// Instantiates a co-simulation instance with a logger that collects the FMU's messages.
+    pub fn instantiate(self: &Arc<Self>, instance_name: &str) -> Result<Instance, FmuError> {
+        let sink = Box::new(LogSink {
+            messages: Mutex::new(Vec::new()),
+        });
+        let callbacks = Box::new(fmi2CallbackFunctions {
+            logger: Some(master_fmi2_logger),
+            allocateMemory: Some(master_fmi2_calloc),
+            freeMemory: Some(master_fmi2_free),
+            stepFinished: None,
+            componentEnvironment: &*sink as *const LogSink as *mut c_void,
+        });
+        let name = CString::new(instance_name).map_err(|_| FmuError::Unsupported {
+            instance: instance_name.into(),
+            message: "instance name contains a NUL byte".into(),
+        })?;
+        let guid = CString::new(self.description.guid.as_str()).expect("xml has no NUL");
+        let uri = CString::new(self.resource_uri.as_str()).expect("path has no NUL");
+        let f = &self.library.functions;
+        // SAFETY: all strings are NUL-terminated and outlive the call; the callbacks and the sink
+        // are boxed and live as long as the instance.
+        let component = unsafe {
+            (f.fmi2Instantiate)(
+                name.as_ptr(),
+                fmi2CoSimulation,
+                guid.as_ptr(),
+                uri.as_ptr(),
+                &*callbacks,
+                fmi2False,
+                fmi2False,
+            )
+        };
+        if component.is_null() {
+            return Err(FmuError::Call {
+                instance: instance_name.into(),
+                function: "fmi2Instantiate",
+                status: Status::Error,
+                messages: sink.take(),
+            });
+        }
+        Ok(Instance {
+            fmu: Arc::clone(self),
+            name: instance_name.into(),
+            component,
+            sink,
+            _callbacks: callbacks,
+            rollback: std::ptr::null_mut(),
+            dead: false,
+        })
+    }
+}
+
+/// The closest candidate by Levenshtein distance, if any is reasonably close.
+pub fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Option<&'a str> {
+    candidates
+        .map(|c| (strsim::levenshtein(name, c), c))
+        .filter(|(d, c)| *d <= (c.len().max(name.len()) / 2).max(2))
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| c)
+}
+
+fn variable_info(v: &ScalarVariable, index: usize) -> Result<VariableInfo, String> {
+    let ty = v
+        .var_type()
+        .ok_or_else(|| format!("variable '{}' has no type element (Real, Integer, ...)", v.name))?;
+    let causality = v.causality().map_err(|e| e.to_string())?;
+    v.variability().map_err(|e| e.to_string())?;
+    v.initial().map_err(|e| e.to_string())?;
+    Ok(VariableInfo {
+        name: v.name.clone(),
+        value_reference: v.value_reference,
+        ty,
+        causality,
+        index,
+        dependencies: None,
+        start: v.start_text().map(str::to_owned),
+    })
+}
+
+/// # Safety
+/// `p` is null or a NUL-terminated string.
+unsafe fn cstr(p: *const c_char) -> String {
+    if p.is_null() {
+        String::new()
+    } else {
+        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+    }
+}
+
+extern "C" {
+    fn master_fmi2_logger(
+        env: fmi2ComponentEnvironment,
+        instance: fmi2String,
+        status: fmi2Status,
+        category: fmi2String,
+        message: fmi2String,
+        ...
+    );
+    fn master_fmi2_calloc(count: usize, size: usize) -> *mut c_void;
+    fn master_fmi2_free(pointer: *mut c_void);
+}
+
+/// Messages an instance logged, collected by the C shim's sink.
+struct LogSink {
+    messages: Mutex<Vec<String>>,
+}
+
+impl LogSink {
+    fn take(&self) -> Vec<String> {
+        std::mem::take(&mut *self.messages.lock().unwrap_or_else(|e| e.into_inner()))
+    }
+}
+
+/// Called by the C shim with the formatted message.
+#[no_mangle]
+extern "C" fn master_log_sink(
+    env: *mut c_void,
+    instance: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    if env.is_null() {
+        return;
+    }
+    // SAFETY: env is the LogSink we passed as componentEnvironment; strings are C strings or null.
+    let sink = unsafe { &*(env as *const LogSink) };
+    let (instance, category, message) =
+        unsafe { (cstr(instance), cstr(category), cstr(message)) };
+    let line = format!(
+        "[{}] {instance} {category}: {message}",
+        Status::from_raw(status)
+    );
+    if let Ok(mut m) = sink.messages.lock() {
+        m.push(line);
+    }
+}
+
+/// A co-simulation instance of an [`Fmu`]. Every call checks the status: `fmi2OK` and
+/// `fmi2Warning` pass, anything else is an [`FmuError::Call`] naming the instance and function
+/// and carrying what the FMU logged.
+pub struct Instance {
+    fmu: Arc<Fmu>,
+    name: String,
+    component: fmi2Component,
+    sink: Box<LogSink>,
+    _callbacks: Box<fmi2CallbackFunctions>,
+    rollback: fmi2FMUstate,
+    dead: bool,
+}
+
+// SAFETY: an FMI 2.0 instance may be used from any thread as long as calls on it are not
+// concurrent; `&mut self` on every call guarantees that.
+unsafe impl Send for Instance {}
+
+impl std::fmt::Debug for Instance {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Instance({})", self.name)
+    }
+}
+
+impl Instance {
+    /// The instance name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The FMU this is an instance of.
+    pub fn fmu(&self) -> &Arc<Fmu> {
+        &self.fmu
+    }
+
+    /// Messages logged since the last call to this method (warnings included).
+    pub fn take_messages(&self) -> Vec<String> {
+        self.sink.take()
+    }
+
+    fn check(&mut self, function: &'static str, raw: fmi2Status) -> Result<(), FmuError> {
+        let status = Status::from_raw(raw);
+        match status {
+            Status::Ok | Status::Warning => Ok(()),
+            _ => {
+                if status == Status::Fatal {
+                    self.dead = true;
+                }
+                Err(FmuError::Call {
+                    instance: self.name.clone(),
+                    function,
+                    status,
+                    messages: self.sink.take(),
+                })
+            }
+        }
+    }
+
+    fn f(&self) -> &fmi::import::Functions {
+        &self.fmu.library.functions
+    }
+
+    /// `fmi2SetupExperiment` with no tolerance; `stop` is announced.
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), FmuError> {
+        let raw = unsafe {
+            (self.f().fmi2SetupExperiment)(
+                self.component,
+                fmi2False,
+                0.0,
+                start,
+                stop.is_some() as fmi2Boolean,
+                stop.unwrap_or(0.0),
+            )
+        };
+        self.check("fmi2SetupExperiment", raw)
+    }
+
+    /// `fmi2EnterInitializationMode`.
+    pub fn enter_initialization_mode(&mut self) -> Result<(), FmuError> {
+        let raw = unsafe { (self.f().fmi2EnterInitializationMode)(self.component) };
+        self.check("fmi2EnterInitializationMode", raw)
+    }
+
+    /// `fmi2ExitInitializationMode`.
+    pub fn exit_initialization_mode(&mut self) -> Result<(), FmuError> {
+        let raw = unsafe { (self.f().fmi2ExitInitializationMode)(self.component) };
+        self.check("fmi2ExitInitializationMode", raw)
+    }
+
+    /// `fmi2Terminate`.
+    pub fn terminate(&mut self) -> Result<(), FmuError> {
+        let raw = unsafe { (self.f().fmi2Terminate)(self.component) };
+        self.check("fmi2Terminate", raw)
+    }
+
+    /// `fmi2SetReal`.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), FmuError> {
+        assert_eq!(vrs.len(), values.len());
+        let raw = unsafe {
+            (self.f().fmi2SetReal)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr())
+        };
+        self.check("fmi2SetReal", raw)
+    }
+
+    /// `fmi2GetReal`.
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), FmuError> {
+        assert_eq!(vrs.len(), values.len());
+        let raw = unsafe {
+            (self.f().fmi2GetReal)(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
+        };
+        self.check("fmi2GetReal", raw)
+    }
+
+    /// `fmi2SetInteger`.
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), FmuError> {
+        assert_eq!(vrs.len(), values.len());
+        let raw = unsafe {
+            (self.f().fmi2SetInteger)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr())
+        };
+        self.check("fmi2SetInteger", raw)
+    }
+
+    /// `fmi2GetInteger`.
+    pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), FmuError> {
+        assert_eq!(vrs.len(), values.len());
+        let raw = unsafe {
+            (self.f().fmi2GetInteger)(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
+        };
+        self.check("fmi2GetInteger", raw)
+    }
+
+    /// `fmi2SetBoolean`.
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), FmuError> {
+        assert_eq!(vrs.len(), values.len());
+        let raw_values: Vec<fmi2Boolean> = values.iter().map(|&b| b as fmi2Boolean).collect();
+        let raw = unsafe {
+            (self.f().fmi2SetBoolean)(self.component, vrs.as_ptr(), vrs.len(), raw_values.as_ptr())
+        };
+        self.check("fmi2SetBoolean", raw)
+    }
+
+    /// `fmi2GetBoolean`.
+    pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Result<(), FmuError> {
+        assert_eq!(vrs.len(), values.len());
+        let mut raw_values = vec![fmi2False; vrs.len()];
+        let raw = unsafe {
+            (self.f().fmi2GetBoolean)(
+                self.component,
+                vrs.as_ptr(),
+                vrs.len(),
+                raw_values.as_mut_ptr(),
+            )
+        };
+        self.check("fmi2GetBoolean", raw)?;
+        for (v, r) in values.iter_mut().zip(raw_values) {
+            *v = r != fmi2False;
+        }
+        Ok(())
+    }
+
+    /// `fmi2SetString`.
+    pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<(), FmuError> {
+        assert_eq!(vrs.len(), values.len());
+        let owned: Vec<CString> = values
+            .iter()
+            .map(|s| CString::new(*s))
+            .collect::<Result<_, _>>()
+            .map_err(|_| FmuError::Unsupported {
+                instance: self.name.clone(),
+                message: "string value contains a NUL byte".into(),
+            })?;
+        let ptrs: Vec<fmi2String> = owned.iter().map(|s| s.as_ptr()).collect();
+        let raw = unsafe {
+            (self.f().fmi2SetString)(self.component, vrs.as_ptr(), vrs.len(), ptrs.as_ptr())
+        };
+        self.check("fmi2SetString", raw)
+    }
+
+    /// `fmi2GetString` (copied out immediately: the FMU owns the buffers).
+    pub fn get_string(&mut self, vrs: &[u32]) -> Result<Vec<String>, FmuError> {
+        let mut ptrs: Vec<fmi2String> = vec![std::ptr::null(); vrs.len()];
+        let raw = unsafe {
+            (self.f().fmi2GetString)(self.component, vrs.as_ptr(), vrs.len(), ptrs.as_mut_ptr())
+        };
+        self.check("fmi2GetString", raw)?;
+        Ok(ptrs.into_iter().map(|p| unsafe { cstr(p) }).collect())
+    }
+
+    /// `fmi2SetRealInputDerivatives` of order 1 (first-order hold); needs `canInterpolateInputs`.
+    pub fn set_real_input_slopes(&mut self, vrs: &[u32], slopes: &[f64]) -> Result<(), FmuError> {
+        assert_eq!(vrs.len(), slopes.len());
+        if !self.fmu.capabilities().can_interpolate_inputs {
+            return Err(FmuError::Unsupported {
+                instance: self.name.clone(),
+                message: "canInterpolateInputs is false: no fmi2SetRealInputDerivatives".into(),
+            });
+        }
+        let orders = vec![1 as fmi2Integer; vrs.len()];
+        let raw = unsafe {
+            (self.f().fmi2SetRealInputDerivatives)(
+                self.component,
+                vrs.as_ptr(),
+                vrs.len(),
+                orders.as_ptr(),
+                slopes.as_ptr(),
+            )
+        };
+        self.check("fmi2SetRealInputDerivatives", raw)
+    }
+
+    /// `fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint = false)`.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), FmuError> {
+        let raw = unsafe { (self.f().fmi2DoStep)(self.component, t, h, fmi2False) };
+        self.check("fmi2DoStep", raw)
+    }
+
+    fn require_state(&self) -> Result<(), FmuError> {
+        if self.fmu.capabilities().can_get_and_set_fmu_state {
+            Ok(())
+        } else {
+            Err(FmuError::Unsupported {
+                instance: self.name.clone(),
+                message: "canGetAndSetFMUstate is false".into(),
+            })
+        }
+    }
+
+    /// Stores the current state in the instance's rollback slot (`fmi2GetFMUstate`, reusing it).
+    pub fn save_rollback(&mut self) -> Result<(), FmuError> {
+        self.require_state()?;
+        let mut state = self.rollback;
+        let raw = unsafe { (self.f().fmi2GetFMUstate)(self.component, &mut state) };
+        self.check("fmi2GetFMUstate", raw)?;
+        self.rollback = state;
+        Ok(())
+    }
+
+    /// Restores the state last stored by [`Instance::save_rollback`] (`fmi2SetFMUstate`).
+    pub fn restore_rollback(&mut self) -> Result<(), FmuError> {
+        if self.rollback.is_null() {
+            return Err(FmuError::Unsupported {
+                instance: self.name.clone(),
+                message: "no state stored to roll back to".into(),
+            });
+        }
+        let raw = unsafe { (self.f().fmi2SetFMUstate)(self.component, self.rollback) };
+        self.check("fmi2SetFMUstate", raw)
+    }
+
+    /// The current state as bytes (`fmi2GetFMUstate` + `fmi2SerializeFMUstate`).
+    pub fn serialize_state(&mut self) -> Result<Vec<u8>, FmuError> {
+        if !self.fmu.capabilities().can_serialize_fmu_state {
+            return Err(FmuError::Unsupported {
+                instance: self.name.clone(),
+                message: "canSerializeFMUstate is false: cannot checkpoint".into(),
+            });
+        }
+        self.require_state()?;
+        let mut state: fmi2FMUstate = std::ptr::null_mut();
+        let raw = unsafe { (self.f().fmi2GetFMUstate)(self.component, &mut state) };
+        self.check("fmi2GetFMUstate", raw)?;
+        let mut size = 0usize;
+        let raw = unsafe { (self.f().fmi2SerializedFMUstateSize)(self.component, state, &mut size) };
+        let result = self.check("fmi2SerializedFMUstateSize", raw).and_then(|_| {
+            let mut bytes = vec![0u8; size];
+            let raw = unsafe {
+                (self.f().fmi2SerializeFMUstate)(
+                    self.component,
+                    state,
+                    bytes.as_mut_ptr() as *mut fmi2Byte,
+                    size,
+                )
+            };
+            self.check("fmi2SerializeFMUstate", raw).map(|_| bytes)
+        });
+        let raw = unsafe { (self.f().fmi2FreeFMUstate)(self.component, &mut state) };
+        self.check("fmi2FreeFMUstate", raw)?;
+        result
+    }
+
+    /// Sets the state from bytes of [`Instance::serialize_state`].
+    pub fn deserialize_state(&mut self, bytes: &[u8]) -> Result<(), FmuError> {
+        self.require_state()?;
+        let mut state: fmi2FMUstate = std::ptr::null_mut();
+        let raw = unsafe {
+            (self.f().fmi2DeSerializeFMUstate)(
+                self.component,
+                bytes.as_ptr() as *const fmi2Byte,
+                bytes.len(),
+                &mut state,
+            )
+        };
+        self.check("fmi2DeSerializeFMUstate", raw)?;
+        let raw = unsafe { (self.f().fmi2SetFMUstate)(self.component, state) };
+        let result = self.check("fmi2SetFMUstate", raw);
+        let raw = unsafe { (self.f().fmi2FreeFMUstate)(self.component, &mut state) };
+        self.check("fmi2FreeFMUstate", raw)?;
+        result
+    }
+}
+
+impl Drop for Instance {
+    fn drop(&mut self) {
+        if self.dead {
+            return;
+        }
+        let f = *self.f();
+        unsafe {
+            if !self.rollback.is_null() {
+                (f.fmi2FreeFMUstate)(self.component, &mut self.rollback);
+            }
+            (f.fmi2FreeInstance)(self.component);
+        }
+    }
+}

@@ -1,0 +1,126 @@
+//! `master`: run, resume, check and benchmark co-simulation scenes.
+
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand};
+use master::run::{Master, RunOptions};
+use master::scene::Scene;
+use master::system::System;
+use std::path::PathBuf;
+
+mod bench;
+
+#[derive(Parser)]
+#[command(name = "master", version, about = "FMI 2.0 co-simulation master for track co-simulation scenes")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a scene to its stop time.
+    Run {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// Output folder (default: the scene's output.dir, relative to the scene file).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Write a checkpoint (unit states + master state) every N macro steps into OUT/checkpoint.
+        #[arg(long, value_name = "N")]
+        checkpoint_every: Option<u64>,
+        /// Stop after N macro steps (a checkpoint-and-resume rehearsal).
+        #[arg(long, value_name = "N", hide = true)]
+        stop_after: Option<u64>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Continue a run from a checkpoint folder (OUT/checkpoint).
+    Resume {
+        /// The checkpoint folder.
+        checkpoint: PathBuf,
+        /// Write a checkpoint every N macro steps.
+        #[arg(long, value_name = "N")]
+        checkpoint_every: Option<u64>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Validate a scene (parse, load FMUs, resolve connections, initialise) without running.
+    Check {
+        /// The scene file (TOML).
+        scene: PathBuf,
+    },
+    /// Master overhead per unit per doStep on the pad FMU, beside fmpy's loop.
+    Bench {
+        /// The pad FMU (default: $TRACK_COSIM_FMU_DIR/pad.fmu or target/fmu/pad.fmu).
+        #[arg(long)]
+        fmu: Option<PathBuf>,
+        /// doSteps to time.
+        #[arg(long, default_value_t = 200_000)]
+        steps: u64,
+        /// Skip the fmpy comparison.
+        #[arg(long)]
+        no_python: bool,
+    },
+}
+
+fn main() -> Result<()> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Run { scene, out, checkpoint_every, stop_after, quiet } => {
+            let s = Scene::load(&scene)?;
+            let system = System::build(s).with_context(|| format!("setting up {}", scene.display()))?;
+            print_header(&system);
+            let options = RunOptions { out_dir: out, checkpoint_every, progress: !quiet, stop_after, serial: false };
+            let mut m = Master::new(system, options)?;
+            let summary = m.run().with_context(|| format!("running {} (results so far are in {})", scene.display(), m.out_dir().display()))?;
+            println!("{summary}");
+        }
+        Command::Resume { checkpoint, checkpoint_every, quiet } => {
+            let options = RunOptions { checkpoint_every, progress: !quiet, ..Default::default() };
+            let mut m = Master::resume(&checkpoint, options).with_context(|| format!("resuming from {}", checkpoint.display()))?;
+            print_header(&m.system);
+            let summary = m.run().with_context(|| format!("running resumed {}", checkpoint.display()))?;
+            println!("{summary}");
+        }
+        Command::Check { scene } => {
+            let s = Scene::load(&scene)?;
+            let system = System::build(s).with_context(|| format!("checking {}", scene.display()))?;
+            print_header(&system);
+            println!("{}: OK", scene.display());
+        }
+        Command::Bench { fmu, steps, no_python } => bench::run(fmu, steps, !no_python)?,
+    }
+    Ok(())
+}
+
+fn print_header(system: &System) {
+    let sc = &system.scene;
+    println!("master {} : scene {}", env!("CARGO_PKG_VERSION"), sc.path.display());
+    for u in &system.units {
+        println!(
+            "  unit {:<12} {} ({}{})",
+            u.name,
+            u.path.display(),
+            u.instance.fmu().model_identifier,
+            if u.feedthrough { ", direct feedthrough" } else { "" }
+        );
+    }
+    println!("  {} connections, {} signals, tear variables: {:?}", system.links.len(), system.signals.len(), system.tear.iter().map(|&l| system.links[l].name.as_str()).collect::<Vec<_>>());
+    let c = &sc.coupling;
+    println!(
+        "  scheme {:?}{} order {:?}, hold {:?}, predictor {:?}, experiment {} .. {} s step {} s",
+        c.scheme,
+        if c.iterative { " iterative" } else { " explicit" },
+        system.sweep_order(),
+        c.hold,
+        c.predictor,
+        sc.experiment.start,
+        sc.experiment.stop,
+        sc.experiment.step
+    );
+    for n in &system.notes {
+        println!("  note: {n}");
+    }
+}
