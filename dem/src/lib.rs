@@ -22,6 +22,9 @@
 //!
 //! Units: SI throughout (m, kg, s, N). Physics only: no files, no FMI, no C pointers.
 
+// `!(x > 0.0)` is used on purpose: it is also true for NaN, which must be rejected.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod body;
 pub mod broad_phase;
 pub mod contact_law;

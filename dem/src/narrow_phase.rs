@@ -13,6 +13,7 @@
 //!   (within `ε = 0.05 r_bound + δ`), which contain every feature reachable in one step;
 //! - a separated pair whose cached axis still separates (`δ < 0`): nothing else (one support
 //!   evaluation per body).
+//!
 //! The plane lies midway between the two support planes; the overlap is `δ(n*)`; the contact
 //! point is the depth-weighted centroid of the incident face clipped by the reference face (face
 //! features) or the midpoint of the closest points of the two edges (edge–edge), projected onto
@@ -70,7 +71,7 @@ pub struct Pose {
 
 impl Pose {
     #[inline]
-    fn to_world(&self, v: Vec3) -> Vec3 {
+    fn to_world(self, v: Vec3) -> Vec3 {
         self.x + self.r.mul_vec(v * self.s)
     }
 }
@@ -608,11 +609,9 @@ fn clip(poly: &mut [Vec3; 4 * MAX_FACE_VERTICES], n: usize, s: Vec3, off: f64) -
         let q = poly[(k + 1) % n];
         let dp = s.dot(p) - off;
         let dq = s.dot(q) - off;
-        if dp <= 0.0 {
-            if m < out.len() {
-                out[m] = p;
-                m += 1;
-            }
+        if dp <= 0.0 && m < out.len() {
+            out[m] = p;
+            m += 1;
         }
         if (dp < 0.0 && dq > 0.0) || (dp > 0.0 && dq < 0.0) {
             let t = dp / (dp - dq);

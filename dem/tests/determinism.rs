@@ -1,0 +1,76 @@
+//! Bit-identical results for 1 and 2 threads and across runs; exact rollback.
+
+use dem::{
+    pour_into_box, ContactParams, ContactTable, ParticleKind, PourSpec, SimConfig, State, Vec3,
+    World,
+};
+
+fn scene(kind: ParticleKind, count: usize) -> World {
+    let cfg = SimConfig {
+        time_step: 2e-5,
+        local_damping: 0.3,
+        ..SimConfig::default()
+    };
+    let mut w = World::new(cfg, ContactTable::uniform(1, ContactParams::ballast())).unwrap();
+    let spec = PourSpec {
+        seed: 42,
+        ..PourSpec::ballast(count, kind, Vec3::ZERO, Vec3::new(1.0, 1.0, 1.0))
+    };
+    pour_into_box(&mut w, &spec).unwrap();
+    w
+}
+
+fn run_in_pool(threads: usize, kind: ParticleKind, count: usize, steps: u64) -> Vec<u8> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let mut w = scene(kind, count);
+        w.run(steps).unwrap();
+        let (_, touching, _, _) = w.contact_counts();
+        assert!(touching > 0, "the packing must be in contact");
+        postcard::to_allocvec(w.state()).unwrap()
+    })
+}
+
+#[test]
+fn polyhedra_are_bit_identical_for_one_and_two_threads() {
+    let kind = ParticleKind::Polyhedron {
+        vertices: 14,
+        library: 8,
+    };
+    let a = run_in_pool(1, kind, 400, 11000);
+    let b = run_in_pool(2, kind, 400, 11000);
+    let c = run_in_pool(2, kind, 400, 11000);
+    assert_eq!(a, b, "1 vs 2 threads");
+    assert_eq!(b, c, "run to run");
+}
+
+#[test]
+fn spheres_are_bit_identical_for_one_and_two_threads() {
+    let a = run_in_pool(1, ParticleKind::Sphere, 1000, 11000);
+    let b = run_in_pool(2, ParticleKind::Sphere, 1000, 11000);
+    assert_eq!(a, b);
+}
+
+#[test]
+fn restored_state_continues_exactly_and_serializes_byte_exactly() {
+    let kind = ParticleKind::Polyhedron {
+        vertices: 12,
+        library: 4,
+    };
+    let mut w = scene(kind, 300);
+    w.run(2000).unwrap();
+    let saved = w.clone_state();
+    let bytes = postcard::to_allocvec(&saved).unwrap();
+    w.run(500).unwrap();
+    let first = postcard::to_allocvec(w.state()).unwrap();
+    // roll back through the serialized form
+    let back: State = postcard::from_bytes(&bytes).unwrap();
+    assert_eq!(back, saved);
+    w.restore(back).unwrap();
+    w.run(500).unwrap();
+    let second = postcard::to_allocvec(w.state()).unwrap();
+    assert_eq!(first, second);
+}

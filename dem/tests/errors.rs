@@ -1,0 +1,178 @@
+//! Bad input and unstable runs give clear errors naming the body, never a silent explosion.
+
+use dem::{
+    BodySpec, ContactParams, ContactTable, ConvexPolyhedron, DemError, PointLoad, Shape, SimConfig,
+    Vec3, Wall, World,
+};
+
+fn world() -> World {
+    World::new(
+        SimConfig::default(),
+        ContactTable::uniform(1, ContactParams::ballast()),
+    )
+    .unwrap()
+}
+
+#[test]
+fn degenerate_and_non_convex_vertex_sets_are_rejected() {
+    let flat = vec![
+        Vec3::new(0.0, 0.0, 0.0),
+        Vec3::new(1.0, 0.0, 0.0),
+        Vec3::new(0.0, 1.0, 0.0),
+        Vec3::new(1.0, 1.0, 0.0),
+        Vec3::new(0.5, 0.5, 0.0),
+    ];
+    assert!(matches!(
+        ConvexPolyhedron::from_vertices(&flat),
+        Err(DemError::DegenerateVertexSet { .. })
+    ));
+    let line: Vec<Vec3> = (0..5).map(|i| Vec3::new(i as f64, 0.0, 0.0)).collect();
+    assert!(matches!(
+        ConvexPolyhedron::from_hull_of(&line),
+        Err(DemError::DegenerateVertexSet { .. })
+    ));
+    let nan = vec![
+        Vec3::new(0.0, 0.0, 0.0),
+        Vec3::new(1.0, 0.0, 0.0),
+        Vec3::new(0.0, f64::NAN, 0.0),
+        Vec3::new(0.0, 0.0, 1.0),
+    ];
+    let e = ConvexPolyhedron::from_vertices(&nan).unwrap_err();
+    assert!(e.to_string().contains("vertex 2"), "{e}");
+    let mut dent = vec![
+        Vec3::new(0.0, 0.0, 0.0),
+        Vec3::new(1.0, 0.0, 0.0),
+        Vec3::new(0.0, 1.0, 0.0),
+        Vec3::new(0.0, 0.0, 1.0),
+    ];
+    dent.push(Vec3::new(0.1, 0.1, 0.1));
+    let e = ConvexPolyhedron::from_vertices(&dent).unwrap_err();
+    assert!(
+        matches!(e, DemError::NonConvexVertexSet { vertex: 4, .. }),
+        "{e}"
+    );
+}
+
+#[test]
+fn zero_mass_names_the_body() {
+    let mut w = world();
+    let s = w.add_shape(Shape::sphere(0.02));
+    w.add_body(BodySpec::new(s, Vec3::ZERO)).unwrap();
+    let e = w
+        .add_body(BodySpec::new(s, Vec3::new(1.0, 0.0, 0.0)).density(0.0))
+        .unwrap_err();
+    assert!(matches!(e, DemError::InvalidMass { body: 1, .. }), "{e}");
+    assert!(e.to_string().contains("body 1"));
+}
+
+#[test]
+fn overlapping_initial_placement_is_refused() {
+    let mut w = world();
+    let s = w.add_shape(Shape::sphere(0.02));
+    w.add_body(BodySpec::new(s, Vec3::ZERO)).unwrap();
+    w.add_body(BodySpec::new(s, Vec3::new(0.1, 0.0, 0.0)))
+        .unwrap();
+    w.add_body(BodySpec::new(s, Vec3::new(0.13, 0.0, 0.0)))
+        .unwrap();
+    let e = w.step().unwrap_err();
+    match e {
+        DemError::InitialOverlap {
+            body_a,
+            body_b,
+            overlap,
+            ..
+        } => {
+            assert_eq!((body_a, body_b), (1, 2));
+            assert!((overlap - 0.01).abs() < 1e-12);
+        }
+        other => panic!("{other}"),
+    }
+    let mut w = world();
+    let s = w.add_shape(Shape::sphere(0.02));
+    w.add_wall(Wall::new(Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0)))
+        .unwrap();
+    w.add_body(BodySpec::new(s, Vec3::new(0.0, 0.0, 0.01)))
+        .unwrap();
+    assert!(matches!(
+        w.step(),
+        Err(DemError::InitialWallOverlap {
+            body: 0,
+            wall: 0,
+            ..
+        })
+    ));
+}
+
+#[test]
+fn time_step_above_the_stable_limit_is_refused() {
+    let mut w = world();
+    let s = w.add_shape(Shape::sphere(0.0127)); // 25.4 mm ballast: m = 0.0227 kg
+    w.add_body(BodySpec::new(s, Vec3::ZERO)).unwrap();
+    let (crit, body) = w.critical_time_step();
+    assert_eq!(body, 0);
+    // ω² = max(2k/m, 2k r²/J) = 5 k/m for a sphere → Δt_c = 2 √(m / 5k)
+    let m = w.body(0).mass;
+    assert!((crit - 2.0 * (m / (5.0 * 2.0e6)).sqrt()).abs() < 1e-15);
+    assert!(w.set_time_step(1e-5).is_ok());
+    let e = w.set_time_step(1e-4).unwrap_err();
+    assert!(
+        matches!(e, DemError::TimeStepTooLarge { body: 0, .. }),
+        "{e}"
+    );
+    assert_eq!(
+        w.config().time_step,
+        1e-5,
+        "refused step leaves the old one"
+    );
+}
+
+#[test]
+fn non_finite_force_stops_the_run_naming_the_body() {
+    let mut w = world();
+    let s = w.add_shape(Shape::sphere(0.02));
+    w.add_body(BodySpec::new(s, Vec3::ZERO)).unwrap();
+    w.add_body(BodySpec::new(s, Vec3::new(1.0, 0.0, 0.0)))
+        .unwrap();
+    w.set_point_loads(
+        1,
+        &[PointLoad {
+            point: Vec3::ZERO,
+            force: Vec3::new(f64::NAN, 0.0, 0.0),
+        }],
+    )
+    .unwrap();
+    let e = w.step().unwrap_err();
+    assert!(matches!(e, DemError::NonFiniteForce { body: 1, .. }), "{e}");
+}
+
+#[test]
+fn kinetic_energy_blow_up_stops_with_a_diagnostic() {
+    let mut w = world();
+    let s = w.add_shape(Shape::sphere(0.02));
+    w.add_body(BodySpec::new(s, Vec3::ZERO)).unwrap();
+    w.add_body(BodySpec::new(s, Vec3::new(1.0, 0.0, 0.0)))
+        .unwrap();
+    // a runaway load accelerates body 1 past the speed limit (50 m/s)
+    w.set_point_loads(
+        1,
+        &[PointLoad {
+            point: Vec3::ZERO,
+            force: Vec3::new(1e6, 0.0, 0.0),
+        }],
+    )
+    .unwrap();
+    let e = w.run(10_000).unwrap_err();
+    match e {
+        DemError::Unstable {
+            body,
+            speed,
+            kinetic_energy,
+            ..
+        } => {
+            assert_eq!(body, 1);
+            assert!(speed > 50.0);
+            assert!(kinetic_energy > 0.5 * w.body(1).mass * 50.0 * 50.0);
+        }
+        other => panic!("{other}"),
+    }
+}
