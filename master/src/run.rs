@@ -143,6 +143,8 @@ pub struct Master {
     guess: Vec<f64>,
     end: Vec<f64>,
     fresh: Vec<bool>,
+    partial: Vec<bool>,
+    latest_values: bool,
     history: Vec<(f64, Vec<f64>)>,
     tear_x: Vec<f64>,
     tear_x_tilde: Vec<f64>,
@@ -194,6 +196,9 @@ impl Master {
             guess: vec![0.0; n_links],
             end: vec![0.0; n_links],
             fresh: vec![false; system.signals.len()],
+            partial: vec![false; system.signals.len()],
+            latest_values: !system.scene.coupling.iterative
+                && system.scene.coupling.scheme == crate::scene::SchemeKind::GaussSeidel,
             history: Vec::new(),
             tear_x: vec![0.0; n_tear],
             tear_x_tilde: vec![0.0; n_tear],
@@ -394,7 +399,7 @@ impl Master {
                 restore_all(&mut self.system, t, step_no)?;
             }
             if let Err(e) = self.sweep(t, h, step_no, k) {
-                return Err(with_history(e, &history, h));
+                return Err(with_history(e, &history, t, h));
             }
             let sys = &self.system;
             let mut max_abs = 0.0f64;
@@ -471,6 +476,7 @@ impl Master {
         let wrap = |source: FmuError| MasterError::Step { time: t, step, iteration, source };
         let sys = &mut self.system;
         self.fresh.iter_mut().for_each(|f| *f = false);
+        self.partial.iter_mut().for_each(|f| *f = false);
         for i in 0..sys.feedthrough_order.len() {
             let u = &mut sys.units[sys.feedthrough_order[i]];
             let t0 = Instant::now();
@@ -483,7 +489,11 @@ impl Master {
             for &u in &sys.groups[g] {
                 for &l in &sys.units[u].inputs {
                     let s = sys.links[l].signal;
-                    self.end[l] = if self.fresh[s] { sys.signals[s].value } else { self.guess[l] };
+                    self.end[l] = if self.fresh[s] || self.partial[s] {
+                        sys.signals[s].value
+                    } else {
+                        self.guess[l]
+                    };
                 }
             }
             let group = &sys.groups[g];
@@ -519,6 +529,26 @@ impl Master {
                 evaluated[u] = true;
                 for &s in &sys.units[u].outputs {
                     self.fresh[s] = true;
+                }
+            }
+            // Explicit Gauss–Seidel: feedthrough units with some inputs already at t + h are
+            // evaluated with the latest values (the others still at t), and the units still to
+            // step use these mixed values instead of the predictor.
+            if self.latest_values && g + 1 < sys.groups.len() {
+                for i in 0..sys.feedthrough_order.len() {
+                    let u = sys.feedthrough_order[i];
+                    let mixed = sys.units[u].inputs.iter().any(|&l| {
+                        let s = sys.links[l].signal;
+                        self.fresh[s] || self.partial[s]
+                    });
+                    if evaluated[u] || !mixed {
+                        continue;
+                    }
+                    evaluate_feedthrough(sys, u).map_err(wrap)?;
+                    publish(sys, u, t + h, step, iteration)?;
+                    for &s in &sys.units[u].outputs {
+                        self.partial[s] = true;
+                    }
                 }
             }
         }
@@ -671,10 +701,10 @@ fn first_line(s: &str) -> &str {
     s.lines().next().unwrap_or("")
 }
 
-fn with_history(e: MasterError, history: &str, step_size: f64) -> MasterError {
+fn with_history(e: MasterError, history: &str, start: f64, step_size: f64) -> MasterError {
     match e {
-        MasterError::Coupling { time, step, iteration, reason, unit, variable, .. } => MasterError::Coupling {
-            time,
+        MasterError::Coupling { step, iteration, reason, unit, variable, .. } => MasterError::Coupling {
+            time: start,
             step,
             h: step_size,
             iteration,

@@ -215,3 +215,29 @@ pub fn max_error(headers: &[String], rows: &[Vec<f64>]) -> f64 {
         .fold(0.0, f64::max)
         / scale
 }
+
+/// The C test FMU with a modified description (same binary), e.g. a capability flag switched off.
+pub fn mass_variant(name: &str, edit: impl Fn(&str) -> String) -> PathBuf {
+    let src = mass();
+    let out = src.parent().unwrap().join(format!("mass-{name}.fmu"));
+    let mut archive = zip::ZipArchive::new(std::fs::File::open(&src).unwrap()).unwrap();
+    let mut zip = zip::ZipWriter::new(std::fs::File::create(&out).unwrap());
+    let opts = zip::write::SimpleFileOptions::default();
+    for i in 0..archive.len() {
+        let mut f = archive.by_index(i).unwrap();
+        let fname = f.name().to_string();
+        if f.is_dir() {
+            zip.add_directory(fname, opts).unwrap();
+            continue;
+        }
+        let mut bytes = Vec::new();
+        std::io::Read::read_to_end(&mut f, &mut bytes).unwrap();
+        if fname == "modelDescription.xml" {
+            bytes = edit(std::str::from_utf8(&bytes).unwrap()).into_bytes();
+        }
+        zip.start_file(fname, opts).unwrap();
+        zip.write_all(&bytes).unwrap();
+    }
+    zip.finish().unwrap();
+    out
+}
