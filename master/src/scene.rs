@@ -400,6 +400,22 @@ impl Scene {
         }
     }
 
+    /// An [`SceneError::Invalid`] at the line of the `[section]` header (0 if absent).
+    pub fn invalid_section(&self, section: &str, message: impl Into<String>) -> SceneError {
+        let header = format!("[{section}]");
+        let line = self
+            .text
+            .lines()
+            .position(|l| l.trim_start().starts_with(&header))
+            .map(|i| i + 1)
+            .unwrap_or(0);
+        SceneError::Invalid {
+            path: self.path.clone(),
+            line,
+            message: message.into(),
+        }
+    }
+
     fn invalid_key(&self, key: &str, message: impl Into<String>) -> SceneError {
         let line = self
             .text

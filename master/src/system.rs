@@ -130,7 +130,7 @@ impl System {
         let mut unit_fmus: Vec<Arc<Fmu>> = Vec::new();
         let mut names: HashMap<String, usize> = HashMap::new();
         if scene.units.is_empty() {
-            return Err(scene.invalid(0..0, "the scene has no [[unit]]").into());
+            return Err(scene.invalid_section("experiment", "the scene has no [[unit]]").into());
         }
         for (i, u) in scene.units.iter().enumerate() {
             let name = u.name.get_ref();
@@ -445,7 +445,7 @@ impl System {
                         .map(|&u| units[u].name.as_str())
                         .collect();
                     return Err(scene
-                        .invalid(0..0, format!("algebraic loop among the direct-feedthrough units {left:?}: not supported (set `feedthrough = false` on one of them to break it through a step delay)"))
+                        .invalid_section("coupling", format!("algebraic loop among the direct-feedthrough units {left:?}: not supported (set `feedthrough = false` on one of them to break it through a step delay)"))
                         .into());
                 }
             }
@@ -499,7 +499,18 @@ impl System {
         }
         if iterative {
             if let Some(&l) = tear.iter().find(|&&l| links[l].ty != VarType::Real) {
-                return Err(scene.invalid(0..0, format!("tear variable '{}' is not Real: iterative coupling of discrete variables is not supported yet", links[l].name)).into());
+                return Err(scene.invalid_section("coupling", format!("tear variable '{}' is not Real: iterative coupling of discrete variables is not supported yet", links[l].name)).into());
+            }
+        }
+
+        for t in &scene.coupling.tolerances {
+            let v = t.variable.get_ref();
+            if v != "*" && !tear.iter().any(|&l| &links[l].name == v) {
+                let tear_names: Vec<&str> = tear.iter().map(|&l| links[l].name.as_str()).collect();
+                let hint = closest(v, tear_names.iter().copied())
+                    .map(|c| format!("; did you mean '{c}'?"))
+                    .unwrap_or_default();
+                return Err(scene.invalid(t.variable.span(), format!("coupling.tolerance '{v}' is not a tear variable (tear variables: {tear_names:?}){hint}")).into());
             }
         }
 
@@ -525,21 +536,10 @@ impl System {
                 combine = t.combine;
             }
             if iterative && measures.is_empty() {
-                return Err(scene.invalid(0..0, format!("coupling: tear variable '{name}' has no [[coupling.tolerance]] (add one for '{name}' or for \"*\")")).into());
+                return Err(scene.invalid_section("coupling", format!("coupling: tear variable '{name}' has no [[coupling.tolerance]] (add one for '{name}' or for \"*\")")).into());
             }
             criteria.push(Criterion { measures, combine });
         }
-        for t in &scene.coupling.tolerances {
-            let v = t.variable.get_ref();
-            if v != "*" && !tear.iter().any(|&l| &links[l].name == v) {
-                let tear_names: Vec<&str> = tear.iter().map(|&l| links[l].name.as_str()).collect();
-                let hint = closest(v, tear_names.iter().copied())
-                    .map(|c| format!("; did you mean '{c}'?"))
-                    .unwrap_or_default();
-                return Err(scene.invalid(t.variable.span(), format!("coupling.tolerance '{v}' is not a tear variable (tear variables: {tear_names:?}){hint}")).into());
-            }
-        }
-
         let mut system = System {
             scene,
             units,
