@@ -205,17 +205,31 @@ impl TrackUnit {
     }
 }
 
+/// Folder path from the `fmuResourceLocation` URI: `file:///abs/path`, `file:/abs/path` or
+/// `file://localhost/abs/path`, with %XX escapes decoded; a plain path is taken as is.
 fn resources_dir(uri: Option<&str>) -> Option<String> {
     let u = uri?;
-    let path = u.strip_prefix("file://").unwrap_or(u);
-    // file:///abs/path → /abs/path; file:/abs/path → /abs/path
-    let path = path.strip_prefix("localhost").unwrap_or(path);
-    let path = if let Some(p) = path.strip_prefix("file:") {
-        p
+    let path = if let Some(rest) = u.strip_prefix("file://") {
+        rest.strip_prefix("localhost").unwrap_or(rest)
     } else {
-        path
+        u.strip_prefix("file:").unwrap_or(u)
     };
-    Some(path.to_string())
+    let bytes = path.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        let hex = |c: u8| (c as char).to_digit(16);
+        if bytes[i] == b'%' && i + 2 < bytes.len() {
+            if let (Some(h), Some(l)) = (hex(bytes[i + 1]), hex(bytes[i + 2])) {
+                out.push((h * 16 + l) as u8);
+                i += 3;
+                continue;
+            }
+        }
+        out.push(bytes[i]);
+        i += 1;
+    }
+    Some(String::from_utf8_lossy(&out).into_owned())
 }
 
 impl CoSimModel for TrackUnit {
@@ -468,6 +482,27 @@ mod tests {
         u.set_string(vr::TRAIN, "no-such-train.toml").unwrap();
         let e = u.exit_initialization(0.0, &mut Log::default()).unwrap_err();
         assert!(e.message.contains("no-such-train.toml"), "{}", e.message);
+    }
+
+    #[test]
+    fn resource_uris_become_paths() {
+        assert_eq!(
+            resources_dir(Some("file:///tmp/a%20b/resources")).as_deref(),
+            Some("/tmp/a b/resources")
+        );
+        assert_eq!(
+            resources_dir(Some("file:/tmp/r")).as_deref(),
+            Some("/tmp/r")
+        );
+        assert_eq!(
+            resources_dir(Some("file://localhost/tmp/r")).as_deref(),
+            Some("/tmp/r")
+        );
+        assert_eq!(
+            resources_dir(Some("/plain/path%")).as_deref(),
+            Some("/plain/path%")
+        );
+        assert_eq!(resources_dir(None), None);
     }
 
     #[test]

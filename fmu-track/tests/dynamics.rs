@@ -187,6 +187,39 @@ fn communication_steps_from_1e_5_to_1e_2_give_the_same_response() {
 }
 
 #[test]
+fn changing_the_communication_step_on_the_way_keeps_the_response() {
+    // Alternate 1e-5, 3e-3 and 1e-4 s steps (inner steps 1e-5, 2.5e-5, 2.5e-5 s): the step-ratio
+    // scaling of Zhai's difference term must keep the scheme consistent and stable.
+    let cfg = ModelConfig::default();
+    let t_end: f64 = 0.3;
+    let mut steady = TrainTrackModel::new(cfg.clone()).unwrap();
+    while steady.time() < t_end - 1e-12 {
+        let t = steady.time();
+        steady.advance(t, 1e-3, 0.0, 0.0).unwrap();
+    }
+    let mut mixed = TrainTrackModel::new(cfg).unwrap();
+    let pattern: [f64; 6] = [1e-5, 3e-3, 1e-4, 1e-5, 1e-5, 7e-4];
+    let mut k = 0;
+    while mixed.time() < t_end - 1e-12 {
+        let t = mixed.time();
+        let h = pattern[k % pattern.len()].min(t_end - t);
+        mixed.advance(t, h, 0.0, 0.0).unwrap();
+        k += 1;
+    }
+    let (a, b) = (
+        steady.coupled_rail_displacement().unwrap(),
+        mixed.coupled_rail_displacement().unwrap(),
+    );
+    let (c, d) = (
+        steady.rail_displacement(10).unwrap(),
+        mixed.rail_displacement(10).unwrap(),
+    );
+    println!("u_r steady {a:e}, mixed {b:e}; rail at tie 10 steady {c:e}, mixed {d:e}");
+    assert!((a - b).abs() < 2e-3 * a.abs(), "{a} vs {b}");
+    assert!((c - d).abs() < 2e-3 * c.abs().max(1e-5), "{c} vs {d}");
+}
+
+#[test]
 fn first_order_hold_of_f_a_is_the_same_in_one_step_or_many() {
     let cfg = ModelConfig::default();
     let (f0, slope) = (30e3, 2e5);
