@@ -2,5 +2,7 @@
 //! function, so a few lines of C format the message with `vsnprintf` and forward it to Rust.
 fn main() {
     println!("cargo:rerun-if-changed=csrc/logger.c");
-    cc::Build::new().file("csrc/logger.c").compile("master_logger");
+    cc::Build::new()
+        .file("csrc/logger.c")
+        .compile("master_logger");
 }

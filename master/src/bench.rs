@@ -40,7 +40,11 @@ pub fn run(fmu: Option<PathBuf>, steps: u64, python: bool) -> Result<()> {
     inst.setup_experiment(0.0, None)?;
     inst.enter_initialization_mode()?;
     inst.exit_initialization_mode()?;
-    let var = |n: &str| f.variable(n).map(|v| v.value_reference).context(n.to_string());
+    let var = |n: &str| {
+        f.variable(n)
+            .map(|v| v.value_reference)
+            .context(n.to_string())
+    };
     let ins = [var("u_rail")?, var("v_rail")?, var("u_tie")?, var("v_tie")?];
     let outs = [var("F_tie")?, var("F_rail")?];
     let mut out = [0.0; 2];
@@ -57,10 +61,18 @@ pub fn run(fmu: Option<PathBuf>, steps: u64, python: bool) -> Result<()> {
     let theirs = if python {
         let py_steps = (steps / 10).max(1000);
         let o = std::process::Command::new("python3")
-            .args(["-c", PY, path.to_str().context("path is not UTF-8")?, &py_steps.to_string()])
+            .args([
+                "-c",
+                PY,
+                path.to_str().context("path is not UTF-8")?,
+                &py_steps.to_string(),
+            ])
             .output();
         match o {
-            Ok(o) if o.status.success() => String::from_utf8_lossy(&o.stdout).trim().parse::<f64>().ok(),
+            Ok(o) if o.status.success() => String::from_utf8_lossy(&o.stdout)
+                .trim()
+                .parse::<f64>()
+                .ok(),
             Ok(o) => {
                 eprintln!("fmpy loop failed: {}", String::from_utf8_lossy(&o.stderr));
                 None
@@ -73,7 +85,10 @@ pub fn run(fmu: Option<PathBuf>, steps: u64, python: bool) -> Result<()> {
     } else {
         None
     };
-    println!("{:<44} | {:>12} | {:>6} | {:>12} | {:>8}", "case", "master", "unit", "fmpy 0.3", "ratio");
+    println!(
+        "{:<44} | {:>12} | {:>6} | {:>12} | {:>8}",
+        "case", "master", "unit", "fmpy 0.3", "ratio"
+    );
     println!("{}", "-".repeat(94));
     let (peer, ratio) = match theirs {
         Some(p) => (format!("{p:.0}"), format!("{:.1}x", p / ours)),
@@ -83,6 +98,9 @@ pub fn run(fmu: Option<PathBuf>, steps: u64, python: bool) -> Result<()> {
         "{:<44} | {:>12.0} | {:>6} | {:>12} | {:>8}",
         "pad: setReal(4) + doStep + getReal(2)", ours, "ns", peer, ratio
     );
-    println!("({} doSteps in Rust; ratio = fmpy / master; F_tie = {:.1} N)", steps, out[0]);
+    println!(
+        "({} doSteps in Rust; ratio = fmpy / master; F_tie = {:.1} N)",
+        steps, out[0]
+    );
     Ok(())
 }

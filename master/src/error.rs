@@ -13,7 +13,7 @@ pub enum MasterError {
     Scene(#[from] SceneError),
     /// An FMU could not be imported, or a call failed outside the time loop.
     #[error(transparent)]
-    Fmu(#[from] FmuError),
+    Fmu(Box<FmuError>),
     /// An FMU call failed during the time loop.
     #[error("at t = {time} s (macro step {step}, iteration {iteration}): {source}")]
     Step {
@@ -24,32 +24,11 @@ pub enum MasterError {
         /// Iteration within the step (1-based).
         iteration: usize,
         /// The failing call.
-        source: FmuError,
+        source: Box<FmuError>,
     },
     /// The coupling failed: no convergence, or a non-finite exchanged value.
-    #[error(
-        "coupling failed at t = {time} s (macro step {step}, step size {h} s, iteration {iteration}): \
-         {reason}; unit '{unit}', variable '{variable}'\nresidual history of this step \
-         (iteration: max |x~ - x| over the tear variables, worst measure ratio):\n{history}"
-    )]
-    Coupling {
-        /// Simulated time at the start of the macro step, s.
-        time: f64,
-        /// Macro step number (1-based).
-        step: u64,
-        /// Step size tried, s.
-        h: f64,
-        /// Iterations done.
-        iteration: usize,
-        /// What went wrong.
-        reason: String,
-        /// Instance involved.
-        unit: String,
-        /// Variable involved.
-        variable: String,
-        /// One line per iteration.
-        history: String,
-    },
+    #[error(transparent)]
+    Coupling(Box<CouplingFailure>),
     /// Output or checkpoint files.
     #[error("{path}: {message}")]
     Io {
@@ -60,6 +39,12 @@ pub enum MasterError {
     },
 }
 
+impl From<FmuError> for MasterError {
+    fn from(e: FmuError) -> Self {
+        MasterError::Fmu(Box::new(e))
+    }
+}
+
 impl MasterError {
     pub(crate) fn io(path: &std::path::Path, e: impl std::fmt::Display) -> MasterError {
         MasterError::Io {
@@ -67,4 +52,30 @@ impl MasterError {
             message: e.to_string(),
         }
     }
+}
+
+/// Where and why the coupling failed (the payload of [`MasterError::Coupling`]).
+#[derive(Debug, thiserror::Error)]
+#[error(
+    "coupling failed at t = {time} s (macro step {step}, step size {h} s, iteration {iteration}): \
+         {reason}; unit '{unit}', variable '{variable}'\nresidual history of this step \
+         (iteration: max |x~ - x| over the tear variables, worst measure ratio):\n{history}"
+)]
+pub struct CouplingFailure {
+    /// Simulated time at the start of the macro step, s.
+    pub time: f64,
+    /// Macro step number (1-based).
+    pub step: u64,
+    /// Step size tried, s.
+    pub h: f64,
+    /// Iterations done.
+    pub iteration: usize,
+    /// What went wrong.
+    pub reason: String,
+    /// Instance involved.
+    pub unit: String,
+    /// Variable involved.
+    pub variable: String,
+    /// One line per iteration.
+    pub history: String,
 }

@@ -42,7 +42,10 @@ pub enum FmuError {
         source: fmi::import::ImportError,
     },
     /// An `fmi2*` call returned `fmi2Discard`, `fmi2Error` or `fmi2Fatal` (or instantiation failed).
-    #[error("unit '{instance}': {function} returned {status}{}", format_messages(messages))]
+    #[error(
+        "unit '{instance}': {function} returned {status}{}",
+        format_messages(messages)
+    )]
     Call {
         /// Instance name.
         instance: String,
@@ -143,7 +146,9 @@ impl Fmu {
             .map_err(|e| desc_err(format!("missing or unreadable: {e}")))?;
         let description = ModelDescription::parse(&xml).map_err(|e| desc_err(e.to_string()))?;
         let cs = description.co_simulation.as_ref().ok_or_else(|| {
-            desc_err("no CoSimulation element (only FMI 2.0 Co-Simulation FMUs are supported)".into())
+            desc_err(
+                "no CoSimulation element (only FMI 2.0 Co-Simulation FMUs are supported)".into(),
+            )
         })?;
         if cs.model_identifier.is_empty() {
             return Err(desc_err("CoSimulation/@modelIdentifier is empty".into()));
@@ -302,9 +307,12 @@ pub fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Opt
 }
 
 fn variable_info(v: &ScalarVariable, index: usize) -> Result<VariableInfo, String> {
-    let ty = v
-        .var_type()
-        .ok_or_else(|| format!("variable '{}' has no type element (Real, Integer, ...)", v.name))?;
+    let ty = v.var_type().ok_or_else(|| {
+        format!(
+            "variable '{}' has no type element (Real, Integer, ...)",
+            v.name
+        )
+    })?;
     let causality = v.causality().map_err(|e| e.to_string())?;
     v.variability().map_err(|e| e.to_string())?;
     v.initial().map_err(|e| e.to_string())?;
@@ -367,8 +375,7 @@ extern "C" fn master_log_sink(
     }
     // SAFETY: env is the LogSink we passed as componentEnvironment; strings are C strings or null.
     let sink = unsafe { &*(env as *const LogSink) };
-    let (instance, category, message) =
-        unsafe { (cstr(instance), cstr(category), cstr(message)) };
+    let (instance, category, message) = unsafe { (cstr(instance), cstr(category), cstr(message)) };
     let line = format!(
         "[{}] {instance} {category}: {message}",
         Status::from_raw(status)
@@ -639,7 +646,8 @@ impl Instance {
         let raw = unsafe { (self.f().fmi2GetFMUstate)(self.component, &mut state) };
         self.check("fmi2GetFMUstate", raw)?;
         let mut size = 0usize;
-        let raw = unsafe { (self.f().fmi2SerializedFMUstateSize)(self.component, state, &mut size) };
+        let raw =
+            unsafe { (self.f().fmi2SerializedFMUstateSize)(self.component, state, &mut size) };
         let result = self.check("fmi2SerializedFMUstateSize", raw).and_then(|_| {
             let mut bytes = vec![0u8; size];
             let raw = unsafe {

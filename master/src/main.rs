@@ -10,7 +10,11 @@ use std::path::PathBuf;
 mod bench;
 
 #[derive(Parser)]
-#[command(name = "master", version, about = "FMI 2.0 co-simulation master for track co-simulation scenes")]
+#[command(
+    name = "master",
+    version,
+    about = "FMI 2.0 co-simulation master for track co-simulation scenes"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -68,51 +72,107 @@ enum Command {
 fn main() -> Result<()> {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run { scene, out, checkpoint_every, stop_after, quiet } => {
+        Command::Run {
+            scene,
+            out,
+            checkpoint_every,
+            stop_after,
+            quiet,
+        } => {
             let s = Scene::load(&scene)?;
-            let system = System::build(s).with_context(|| format!("setting up {}", scene.display()))?;
+            let system =
+                System::build(s).with_context(|| format!("setting up {}", scene.display()))?;
             print_header(&system);
-            let options = RunOptions { out_dir: out, checkpoint_every, progress: !quiet, stop_after, serial: false };
+            let options = RunOptions {
+                out_dir: out,
+                checkpoint_every,
+                progress: !quiet,
+                stop_after,
+                serial: false,
+            };
             let mut m = Master::new(system, options)?;
-            let summary = m.run().with_context(|| format!("running {} (results so far are in {})", scene.display(), m.out_dir().display()))?;
+            let summary = m.run().with_context(|| {
+                format!(
+                    "running {} (results so far are in {})",
+                    scene.display(),
+                    m.out_dir().display()
+                )
+            })?;
             println!("{summary}");
         }
-        Command::Resume { checkpoint, checkpoint_every, quiet } => {
-            let options = RunOptions { checkpoint_every, progress: !quiet, ..Default::default() };
-            let mut m = Master::resume(&checkpoint, options).with_context(|| format!("resuming from {}", checkpoint.display()))?;
+        Command::Resume {
+            checkpoint,
+            checkpoint_every,
+            quiet,
+        } => {
+            let options = RunOptions {
+                checkpoint_every,
+                progress: !quiet,
+                ..Default::default()
+            };
+            let mut m = Master::resume(&checkpoint, options)
+                .with_context(|| format!("resuming from {}", checkpoint.display()))?;
             print_header(&m.system);
-            let summary = m.run().with_context(|| format!("running resumed {}", checkpoint.display()))?;
+            let summary = m
+                .run()
+                .with_context(|| format!("running resumed {}", checkpoint.display()))?;
             println!("{summary}");
         }
         Command::Check { scene } => {
             let s = Scene::load(&scene)?;
-            let system = System::build(s).with_context(|| format!("checking {}", scene.display()))?;
+            let system =
+                System::build(s).with_context(|| format!("checking {}", scene.display()))?;
             print_header(&system);
             println!("{}: OK", scene.display());
         }
-        Command::Bench { fmu, steps, no_python } => bench::run(fmu, steps, !no_python)?,
+        Command::Bench {
+            fmu,
+            steps,
+            no_python,
+        } => bench::run(fmu, steps, !no_python)?,
     }
     Ok(())
 }
 
 fn print_header(system: &System) {
     let sc = &system.scene;
-    println!("master {} : scene {}", env!("CARGO_PKG_VERSION"), sc.path.display());
+    println!(
+        "master {} : scene {}",
+        env!("CARGO_PKG_VERSION"),
+        sc.path.display()
+    );
     for u in &system.units {
         println!(
             "  unit {:<12} {} ({}{})",
             u.name,
             u.path.display(),
             u.instance.fmu().model_identifier,
-            if u.feedthrough { ", direct feedthrough" } else { "" }
+            if u.feedthrough {
+                ", direct feedthrough"
+            } else {
+                ""
+            }
         );
     }
-    println!("  {} connections, {} signals, tear variables: {:?}", system.links.len(), system.signals.len(), system.tear.iter().map(|&l| system.links[l].name.as_str()).collect::<Vec<_>>());
+    println!(
+        "  {} connections, {} signals, tear variables: {:?}",
+        system.links.len(),
+        system.signals.len(),
+        system
+            .tear
+            .iter()
+            .map(|&l| system.links[l].name.as_str())
+            .collect::<Vec<_>>()
+    );
     let c = &sc.coupling;
     println!(
         "  scheme {:?}{} order {:?}, hold {:?}, predictor {:?}, experiment {} .. {} s step {} s",
         c.scheme,
-        if c.iterative { " iterative" } else { " explicit" },
+        if c.iterative {
+            " iterative"
+        } else {
+            " explicit"
+        },
         system.sweep_order(),
         c.hold,
         c.predictor,

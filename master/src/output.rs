@@ -53,7 +53,9 @@ impl OutFile {
 
     /// Flushes to the file.
     pub fn flush(&mut self) -> Result<(), MasterError> {
-        self.writer.flush().map_err(|e| MasterError::io(&self.path, e))
+        self.writer
+            .flush()
+            .map_err(|e| MasterError::io(&self.path, e))
     }
 
     /// Bytes written.

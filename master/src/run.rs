@@ -12,7 +12,7 @@
 //!    k ≥ min_iterations), otherwise x ← acceleration(x, x̃).
 
 use crate::acceleration::{self, Acceleration};
-use crate::error::MasterError;
+use crate::error::{CouplingFailure, MasterError};
 use crate::fmu::FmuError;
 use crate::output::{real, OutFile};
 use crate::predictor;
@@ -79,7 +79,12 @@ impl Summary {
 impl std::fmt::Display for Summary {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let s = &self.stats;
-        writeln!(f, "Loop time of {:.3} s for {} macro steps", self.wall.as_secs_f64(), s.steps)?;
+        writeln!(
+            f,
+            "Loop time of {:.3} s for {} macro steps",
+            self.wall.as_secs_f64(),
+            s.steps
+        )?;
         writeln!(
             f,
             "Iterations: total {}, mean {:.3} per step, max {}, step halvings {}",
@@ -93,10 +98,18 @@ impl std::fmt::Display for Summary {
             *hist.entry(k).or_insert(0u64) += 1;
         }
         let hist: Vec<String> = hist.iter().map(|(k, n)| format!("{k}:{n}")).collect();
-        writeln!(f, "Iterations per step (iterations:steps): {}", hist.join(" "))?;
+        writeln!(
+            f,
+            "Iterations per step (iterations:steps): {}",
+            hist.join(" ")
+        )?;
         writeln!(f)?;
         writeln!(f, "Unit timings breakdown:")?;
-        writeln!(f, "{:<16} | {:>10} | {:>10} | {:>12} | {:>6}", "unit", "time (s)", "doSteps", "ns/doStep", "%total")?;
+        writeln!(
+            f,
+            "{:<16} | {:>10} | {:>10} | {:>12} | {:>6}",
+            "unit", "time (s)", "doSteps", "ns/doStep", "%total"
+        )?;
         writeln!(f, "{}", "-".repeat(66))?;
         let total = self.wall.as_secs_f64().max(1e-12);
         for (name, wall, steps) in &self.units {
@@ -111,7 +124,15 @@ impl std::fmt::Display for Summary {
             )?;
         }
         let units: f64 = self.units.iter().map(|u| u.1.as_secs_f64()).sum();
-        writeln!(f, "{:<16} | {:>10.4} | {:>10} | {:>12} | {:>6.2}", "master", (total - units).max(0.0), "", "", 100.0 * (total - units).max(0.0) / total)?;
+        writeln!(
+            f,
+            "{:<16} | {:>10.4} | {:>10} | {:>12} | {:>6.2}",
+            "master",
+            (total - units).max(0.0),
+            "",
+            "",
+            100.0 * (total - units).max(0.0) / total
+        )?;
         writeln!(f)?;
         writeln!(f, "Output: {}", self.csv.display())?;
         write!(f, "Coupling log: {}", self.coupling_log.display())
@@ -179,7 +200,13 @@ impl Master {
         Ok(m)
     }
 
-    fn assemble(system: System, options: RunOptions, out_dir: PathBuf, csv: OutFile, log: OutFile) -> Master {
+    fn assemble(
+        system: System,
+        options: RunOptions,
+        out_dir: PathBuf,
+        csv: OutFile,
+        log: OutFile,
+    ) -> Master {
         let e = &system.scene.experiment;
         let span = (e.stop - e.start) / e.step;
         let n_steps = if (span - span.round()).abs() < 1e-9 * span.max(1.0) {
@@ -223,8 +250,16 @@ impl Master {
         self.csv.line(&header)?;
         let sys = &self.system;
         let c = &sys.scene.coupling;
-        let tear: Vec<&str> = sys.tear.iter().map(|&l| sys.links[l].name.as_str()).collect();
-        let ft: Vec<&str> = sys.feedthrough_order.iter().map(|&u| sys.units[u].name.as_str()).collect();
+        let tear: Vec<&str> = sys
+            .tear
+            .iter()
+            .map(|&l| sys.links[l].name.as_str())
+            .collect();
+        let ft: Vec<&str> = sys
+            .feedthrough_order
+            .iter()
+            .map(|&u| sys.units[u].name.as_str())
+            .collect();
         let mut lines = vec![
             format!("# master coupling log: scene {}", sys.scene.path.display()),
             format!(
@@ -266,13 +301,23 @@ impl Master {
         let sys = &mut self.system;
         for u in 0..sys.units.len() {
             if !sys.units[u].feedthrough {
-                read_outputs(&mut sys.units[u]).map_err(|source| MasterError::Step { time: t0, step: 0, iteration: 0, source })?;
+                read_outputs(&mut sys.units[u]).map_err(|source| MasterError::Step {
+                    time: t0,
+                    step: 0,
+                    iteration: 0,
+                    source: Box::new(source),
+                })?;
                 publish(sys, u, t0, 0, 0)?;
             }
         }
         for i in 0..sys.feedthrough_order.len() {
             let u = sys.feedthrough_order[i];
-            evaluate_feedthrough(sys, u).map_err(|source| MasterError::Step { time: t0, step: 0, iteration: 0, source })?;
+            evaluate_feedthrough(sys, u).map_err(|source| MasterError::Step {
+                time: t0,
+                step: 0,
+                iteration: 0,
+                source: Box::new(source),
+            })?;
             publish(sys, u, t0, 0, 0)?;
         }
         for (l, link) in sys.links.iter().enumerate() {
@@ -305,7 +350,10 @@ impl Master {
             bar.finish_and_clear();
         }
         if let Err(e) = &result {
-            let _ = self.log.line(&format!("# FAILED: {}", e.to_string().replace('\n', "\n# ")));
+            let _ = self.log.line(&format!(
+                "# FAILED: {}",
+                e.to_string().replace('\n', "\n# ")
+            ));
         }
         let flushed = self.flush();
         result?;
@@ -314,7 +362,11 @@ impl Master {
         Ok(Summary {
             stats: self.stats.clone(),
             wall: started.elapsed(),
-            units: sys.units.iter().map(|u| (u.name.clone(), u.wall, u.steps)).collect(),
+            units: sys
+                .units
+                .iter()
+                .map(|u| (u.name.clone(), u.wall, u.steps))
+                .collect(),
             csv: self.csv.path().to_path_buf(),
             coupling_log: self.log.path().to_path_buf(),
         })
@@ -334,7 +386,7 @@ impl Master {
             self.record()?;
             self.flush()?;
             if let Some(n) = self.options.checkpoint_every {
-                if n > 0 && self.step % n == 0 && self.step < self.n_steps {
+                if n > 0 && self.step.is_multiple_of(n) && self.step < self.n_steps {
                     self.write_checkpoint()?;
                 }
             }
@@ -354,7 +406,9 @@ impl Master {
     fn advance(&mut self, t: f64, h: f64, depth: u32) -> Result<(), MasterError> {
         match self.try_step(t, h) {
             Ok(()) => Ok(()),
-            Err(e @ MasterError::Coupling { .. }) if depth < self.system.scene.coupling.max_halvings => {
+            Err(e @ MasterError::Coupling(_))
+                if depth < self.system.scene.coupling.max_halvings =>
+            {
                 let _ = self.log.line(&format!(
                     "# step {} at t = {t:e}: {}; halving h = {h:e}",
                     self.step + 1,
@@ -378,7 +432,12 @@ impl Master {
                 let t0 = Instant::now();
                 u.instance
                     .save_rollback()
-                    .map_err(|source| MasterError::Step { time: t, step: step_no, iteration: 0, source })?;
+                    .map_err(|source| MasterError::Step {
+                        time: t,
+                        step: step_no,
+                        iteration: 0,
+                        source: Box::new(source),
+                    })?;
                 u.wall += t0.elapsed();
             }
         }
@@ -431,7 +490,7 @@ impl Master {
                     let link = &sys.links[sys.tear[worst.1]];
                     (sys.units[link.unit].name.clone(), link.name.clone())
                 };
-                return Err(MasterError::Coupling {
+                return Err(MasterError::Coupling(Box::new(CouplingFailure {
                     time: t,
                     step: step_no,
                     h,
@@ -440,12 +499,14 @@ impl Master {
                     unit,
                     variable,
                     history,
-                });
+                })));
             }
             for (i, &l) in sys.tear.iter().enumerate() {
                 self.tear_x[i] = self.guess[l];
             }
-            omega = self.acceleration.update(&mut self.tear_x, &self.tear_x_tilde);
+            omega = self
+                .acceleration
+                .update(&mut self.tear_x, &self.tear_x_tilde);
             for (i, &l) in self.system.tear.iter().enumerate() {
                 self.guess[l] = self.tear_x[i];
             }
@@ -466,14 +527,25 @@ impl Master {
         self.stats.per_step.push(iterations as u32);
         self.log.line(&format!(
             "  {:>8} {:>14.6e} {:>10.3e} {:>5} {:>12.4e} {:>10.3e} {:>8.4}",
-            step_no, t + h, h, iterations, last.0, last.1, omega
+            step_no,
+            t + h,
+            h,
+            iterations,
+            last.0,
+            last.1,
+            omega
         ))?;
         Ok(())
     }
 
     /// One sweep of all units from t to t + h with the current guesses.
     fn sweep(&mut self, t: f64, h: f64, step: u64, iteration: usize) -> Result<(), MasterError> {
-        let wrap = |source: FmuError| MasterError::Step { time: t, step, iteration, source };
+        let wrap = |source: FmuError| MasterError::Step {
+            time: t,
+            step,
+            iteration,
+            source: Box::new(source),
+        };
         let sys = &mut self.system;
         self.fresh.iter_mut().for_each(|f| *f = false);
         self.partial.iter_mut().for_each(|f| *f = false);
@@ -521,7 +593,12 @@ impl Master {
             // Feedthrough units whose inputs are all known at t + h.
             for i in 0..sys.feedthrough_order.len() {
                 let u = sys.feedthrough_order[i];
-                if evaluated[u] || !sys.units[u].inputs.iter().all(|&l| self.fresh[sys.links[l].signal]) {
+                if evaluated[u]
+                    || !sys.units[u]
+                        .inputs
+                        .iter()
+                        .all(|&l| self.fresh[sys.links[l].signal])
+                {
                     continue;
                 }
                 evaluate_feedthrough(sys, u).map_err(wrap)?;
@@ -574,7 +651,7 @@ impl Master {
         let mut any = false;
         for r in &sys.records {
             row.push(',');
-            if n % r.every as u64 != 0 {
+            if !n.is_multiple_of(r.every as u64) {
                 continue;
             }
             any = true;
@@ -583,11 +660,13 @@ impl Master {
                 None => {
                     let unit = &mut sys.units[r.unit];
                     let t0 = Instant::now();
-                    let v = read_one(&mut unit.instance, r.vr, r.ty).map_err(|source| MasterError::Step {
-                        time: t,
-                        step: n,
-                        iteration: 0,
-                        source,
+                    let v = read_one(&mut unit.instance, r.vr, r.ty).map_err(|source| {
+                        MasterError::Step {
+                            time: t,
+                            step: n,
+                            iteration: 0,
+                            source: Box::new(source),
+                        }
                     })?;
                     unit.wall += t0.elapsed();
                     v
@@ -641,18 +720,25 @@ impl Master {
         let master_file = tmp.join("master.bin");
         std::fs::write(&master_file, bytes).map_err(|e| MasterError::io(&master_file, e))?;
         for u in &mut self.system.units {
-            let image = u.instance.serialize_state().map_err(|source| MasterError::Step {
-                time: t,
-                step: self.step,
-                iteration: 0,
-                source,
-            })?;
+            let image = u
+                .instance
+                .serialize_state()
+                .map_err(|source| MasterError::Step {
+                    time: t,
+                    step: self.step,
+                    iteration: 0,
+                    source: Box::new(source),
+                })?;
             let f = tmp.join(format!("{}.state", u.name));
             std::fs::write(&f, image).map_err(|e| MasterError::io(&f, e))?;
         }
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::rename(&tmp, &dir).map_err(|e| MasterError::io(&dir, e))?;
-        let _ = self.log.line(&format!("# checkpoint after step {} (t = {t:e}) in {}", self.step, dir.display()));
+        let _ = self.log.line(&format!(
+            "# checkpoint after step {} (t = {t:e}) in {}",
+            self.step,
+            dir.display()
+        ));
         Ok(())
     }
 
@@ -665,14 +751,18 @@ impl Master {
         let body = bytes
             .strip_prefix(CHECKPOINT_MAGIC)
             .ok_or_else(|| MasterError::io(&master_file, "not a master checkpoint (bad magic)"))?;
-        let state: MasterState = postcard::from_bytes(body).map_err(|e| MasterError::io(&master_file, e))?;
+        let state: MasterState =
+            postcard::from_bytes(body).map_err(|e| MasterError::io(&master_file, e))?;
         let scene = crate::scene::Scene::load(&state.scene)?;
         let mut system = System::build(scene)?;
         let names: Vec<String> = system.units.iter().map(|u| u.name.clone()).collect();
         if names != state.units {
             return Err(MasterError::io(
                 &state.scene,
-                format!("the scene's units {names:?} differ from the checkpoint's {:?}", state.units),
+                format!(
+                    "the scene's units {names:?} differ from the checkpoint's {:?}",
+                    state.units
+                ),
             ));
         }
         for u in &mut system.units {
@@ -685,14 +775,21 @@ impl Master {
         }
         let out_dir = options.out_dir.take().unwrap_or(state.out_dir.clone());
         let csv = OutFile::reopen(&out_dir.join(&system.scene.output.csv), state.csv_len)?;
-        let log = OutFile::reopen(&out_dir.join(&system.scene.output.coupling_log), state.log_len)?;
+        let log = OutFile::reopen(
+            &out_dir.join(&system.scene.output.coupling_log),
+            state.log_len,
+        )?;
         let mut m = Master::assemble(system, options, out_dir, csv, log);
         m.step = state.step;
         m.start_values = state.start_values;
         m.history = state.history;
         m.acceleration.restore(&state.acceleration);
         m.stats = state.stats;
-        m.log.line(&format!("# resumed from {} at step {}", checkpoint.display(), m.step))?;
+        m.log.line(&format!(
+            "# resumed from {} at step {}",
+            checkpoint.display(),
+            m.step
+        ))?;
         Ok(m)
     }
 }
@@ -703,16 +800,16 @@ fn first_line(s: &str) -> &str {
 
 fn with_history(e: MasterError, history: &str, start: f64, step_size: f64) -> MasterError {
     match e {
-        MasterError::Coupling { step, iteration, reason, unit, variable, .. } => MasterError::Coupling {
-            time: start,
-            step,
-            h: step_size,
-            iteration,
-            reason,
-            unit,
-            variable,
-            history: if history.is_empty() { "  (none: first iteration)".into() } else { history.to_string() },
-        },
+        MasterError::Coupling(mut f) => {
+            f.time = start;
+            f.h = step_size;
+            f.history = if history.is_empty() {
+                "  (none: first iteration)".into()
+            } else {
+                history.to_string()
+            };
+            MasterError::Coupling(f)
+        }
         other => other,
     }
 }
@@ -722,7 +819,12 @@ fn restore_all(sys: &mut System, t: f64, step: u64) -> Result<(), MasterError> {
         let t0 = Instant::now();
         u.instance
             .restore_rollback()
-            .map_err(|source| MasterError::Step { time: t, step, iteration: 0, source })?;
+            .map_err(|source| MasterError::Step {
+                time: t,
+                step,
+                iteration: 0,
+                source: Box::new(source),
+            })?;
         u.wall += t0.elapsed();
     }
     Ok(())
@@ -730,7 +832,14 @@ fn restore_all(sys: &mut System, t: f64, step: u64) -> Result<(), MasterError> {
 
 /// Sets a stepped unit's inputs (held at `end`, or ramped from `start` to `end`), steps it, and
 /// reads its connected outputs into its buffers.
-fn step_unit(u: &mut UnitRt, links: &[Link], start: &[f64], end: &[f64], t: f64, h: f64) -> Result<(), FmuError> {
+fn step_unit(
+    u: &mut UnitRt,
+    links: &[Link],
+    start: &[f64],
+    end: &[f64],
+    t: f64,
+    h: f64,
+) -> Result<(), FmuError> {
     let t0 = Instant::now();
     for (k, &l) in u.real_in_links.iter().enumerate() {
         if u.interpolates {
@@ -743,7 +852,8 @@ fn step_unit(u: &mut UnitRt, links: &[Link], start: &[f64], end: &[f64], t: f64,
     if !u.real_in_vrs.is_empty() {
         u.instance.set_real(&u.real_in_vrs, &u.real_in_values)?;
         if u.interpolates {
-            u.instance.set_real_input_slopes(&u.real_in_vrs, &u.real_in_slopes)?;
+            u.instance
+                .set_real_input_slopes(&u.real_in_vrs, &u.real_in_slopes)?;
         }
     }
     for &l in &u.other_in_links {
@@ -765,7 +875,8 @@ fn read_outputs(u: &mut UnitRt) -> Result<(), FmuError> {
 
 fn read_outputs_inner(u: &mut UnitRt) -> Result<(), FmuError> {
     if !u.real_out_vrs.is_empty() {
-        u.instance.get_real(&u.real_out_vrs, &mut u.real_out_values)?;
+        u.instance
+            .get_real(&u.real_out_vrs, &mut u.real_out_values)?;
     }
     Ok(())
 }
@@ -778,7 +889,8 @@ fn evaluate_feedthrough(sys: &mut System, u: usize) -> Result<(), FmuError> {
         unit.real_in_values[k] = sys.signals[sys.links[l].signal].value;
     }
     if !unit.real_in_vrs.is_empty() {
-        unit.instance.set_real(&unit.real_in_vrs, &unit.real_in_values)?;
+        unit.instance
+            .set_real(&unit.real_in_vrs, &unit.real_in_values)?;
     }
     for &l in &unit.other_in_links {
         let v = sys.signals[sys.links[l].signal].value;
@@ -791,31 +903,45 @@ fn evaluate_feedthrough(sys: &mut System, u: usize) -> Result<(), FmuError> {
 
 /// Copies a unit's output buffers into the signals (reading its discrete outputs) and refuses
 /// non-finite values, naming the unit, variable and time.
-fn publish(sys: &mut System, u: usize, t: f64, step: u64, iteration: usize) -> Result<(), MasterError> {
+fn publish(
+    sys: &mut System,
+    u: usize,
+    t: f64,
+    step: u64,
+    iteration: usize,
+) -> Result<(), MasterError> {
     let unit = &mut sys.units[u];
     for (k, &s) in unit.real_out_signals.iter().enumerate() {
         sys.signals[s].value = unit.real_out_values[k];
     }
     for (k, &s) in unit.other_out_signals.iter().enumerate() {
         let sig = &sys.signals[s];
-        let v = read_one(&mut unit.instance, sig.vr, sig.ty)
-            .map_err(|source| MasterError::Step { time: t, step, iteration, source })?;
+        let v =
+            read_one(&mut unit.instance, sig.vr, sig.ty).map_err(|source| MasterError::Step {
+                time: t,
+                step,
+                iteration,
+                source: Box::new(source),
+            })?;
         unit.other_out_values[k] = v;
         sys.signals[s].value = v;
     }
     for &s in &unit.outputs {
         let sig = &sys.signals[s];
         if !sig.value.is_finite() {
-            return Err(MasterError::Coupling {
+            return Err(MasterError::Coupling(Box::new(CouplingFailure {
                 time: t,
                 step,
                 h: f64::NAN,
                 iteration,
-                reason: format!("non-finite exchanged value {} (output read at t = {t} s)", sig.value),
+                reason: format!(
+                    "non-finite exchanged value {} (output read at t = {t} s)",
+                    sig.value
+                ),
                 unit: unit.name.clone(),
                 variable: sig.name.clone(),
                 history: String::new(),
-            });
+            })));
         }
     }
     Ok(())

@@ -125,7 +125,10 @@ impl Connection {
         let span = self.to.span();
         match self.to.get_ref() {
             OneOrMany::One(s) => vec![Spanned::new(span, s.clone())],
-            OneOrMany::Many(v) => v.iter().map(|s| Spanned::new(span.clone(), s.clone())).collect(),
+            OneOrMany::Many(v) => v
+                .iter()
+                .map(|s| Spanned::new(span.clone(), s.clone()))
+                .collect(),
         }
     }
 }
@@ -436,12 +439,17 @@ impl Scene {
     fn check_values(&self) -> Result<(), SceneError> {
         let e = &self.experiment;
         if !(e.step.is_finite() && e.step > 0.0) {
-            return Err(self.invalid_key("step", format!("experiment.step = {} must be > 0", e.step)));
+            return Err(
+                self.invalid_key("step", format!("experiment.step = {} must be > 0", e.step))
+            );
         }
         if !(e.stop.is_finite() && e.start.is_finite() && e.stop > e.start) {
             return Err(self.invalid_key(
                 "stop",
-                format!("experiment.stop = {} must be after start = {}", e.stop, e.start),
+                format!(
+                    "experiment.stop = {} must be after start = {}",
+                    e.stop, e.start
+                ),
             ));
         }
         let c = &self.coupling;
@@ -466,7 +474,9 @@ impl Scene {
                 if !(omega.is_finite() && omega > 0.0 && omega <= 2.0) {
                     return Err(self.invalid_key(
                         "omega",
-                        format!("coupling.acceleration: relaxation factor {omega} must be in (0, 2]"),
+                        format!(
+                            "coupling.acceleration: relaxation factor {omega} must be in (0, 2]"
+                        ),
                     ));
                 }
             }
@@ -486,7 +496,10 @@ impl Scene {
             if r.every == 0 {
                 return Err(self.invalid(
                     r.variable.span(),
-                    format!("output.record '{}': every must be >= 1", r.variable.get_ref()),
+                    format!(
+                        "output.record '{}': every must be >= 1",
+                        r.variable.get_ref()
+                    ),
                 ));
             }
         }

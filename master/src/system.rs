@@ -130,13 +130,18 @@ impl System {
         let mut unit_fmus: Vec<Arc<Fmu>> = Vec::new();
         let mut names: HashMap<String, usize> = HashMap::new();
         if scene.units.is_empty() {
-            return Err(scene.invalid_section("experiment", "the scene has no [[unit]]").into());
+            return Err(scene
+                .invalid_section("experiment", "the scene has no [[unit]]")
+                .into());
         }
         for (i, u) in scene.units.iter().enumerate() {
             let name = u.name.get_ref();
             if name.is_empty() || name.contains('.') {
                 return Err(scene
-                    .invalid(u.name.span(), format!("unit name '{name}' must be non-empty and contain no '.'"))
+                    .invalid(
+                        u.name.span(),
+                        format!("unit name '{name}' must be non-empty and contain no '.'"),
+                    )
                     .into());
             }
             if names.insert(name.clone(), i).is_some() {
@@ -168,7 +173,10 @@ impl System {
             let full = s.get_ref();
             let Some((unit_name, var_name)) = scene::split_name(full) else {
                 return Err(scene
-                    .invalid(s.span(), format!("{what} '{full}' must be written instance.variable"))
+                    .invalid(
+                        s.span(),
+                        format!("{what} '{full}' must be written instance.variable"),
+                    )
                     .into());
             };
             let Some(&unit) = names.get(unit_name) else {
@@ -176,7 +184,10 @@ impl System {
                     .map(|c| format!("; did you mean '{c}'?"))
                     .unwrap_or_default();
                 return Err(scene
-                    .invalid(s.span(), format!("{what} '{full}': no unit named '{unit_name}'{hint}"))
+                    .invalid(
+                        s.span(),
+                        format!("{what} '{full}': no unit named '{unit_name}'{hint}"),
+                    )
                     .into());
             };
             let fmu = &unit_fmus[unit];
@@ -220,7 +231,13 @@ impl System {
             }
             if from.var.ty == VarType::String {
                 return Err(scene
-                    .invalid(c.from.span(), format!("connection from '{}': String connections are not supported yet", c.from.get_ref()))
+                    .invalid(
+                        c.from.span(),
+                        format!(
+                            "connection from '{}': String connections are not supported yet",
+                            c.from.get_ref()
+                        ),
+                    )
                     .into());
             }
             let key = (from.unit, from.var.value_reference, type_tag(from.var.ty));
@@ -296,7 +313,13 @@ impl System {
             let v = resolve(&r.variable, "output.record")?;
             if v.var.ty == VarType::String {
                 return Err(scene
-                    .invalid(r.variable.span(), format!("output.record '{}': String variables cannot be recorded in CSV yet", r.variable.get_ref()))
+                    .invalid(
+                        r.variable.span(),
+                        format!(
+                            "output.record '{}': String variables cannot be recorded in CSV yet",
+                            r.variable.get_ref()
+                        ),
+                    )
                     .into());
             }
             let signal = signal_of
@@ -365,13 +388,21 @@ impl System {
                         .into());
                 }
                 set_value(&mut instance, var, value.get_ref()).map_err(|m| {
-                    scene.invalid(value.span(), format!("unit '{name}', parameter '{}': {m}", var.name))
+                    scene.invalid(
+                        value.span(),
+                        format!("unit '{name}', parameter '{}': {m}", var.name),
+                    )
                 })?;
             }
             let inputs: Vec<usize> = (0..links.len()).filter(|&l| links[l].unit == i).collect();
-            let outputs: Vec<usize> = (0..signals.len()).filter(|&s| signals[s].unit == i).collect();
+            let outputs: Vec<usize> = (0..signals.len())
+                .filter(|&s| signals[s].unit == i)
+                .collect();
             let feedthrough = u.feedthrough.unwrap_or_else(|| {
-                let has_inputs = fmu.variables.iter().any(|v| v.causality == Causality::Input);
+                let has_inputs = fmu
+                    .variables
+                    .iter()
+                    .any(|v| v.causality == Causality::Input);
                 let outs: Vec<&VariableInfo> = fmu
                     .variables
                     .iter()
@@ -385,19 +416,35 @@ impl System {
             });
             let interpolates =
                 scene.coupling.hold == scene::Hold::First && caps.can_interpolate_inputs;
-            if scene.coupling.hold == scene::Hold::First && !caps.can_interpolate_inputs && !inputs.is_empty() && !feedthrough {
+            if scene.coupling.hold == scene::Hold::First
+                && !caps.can_interpolate_inputs
+                && !inputs.is_empty()
+                && !feedthrough
+            {
                 notes.push(format!(
                     "unit '{name}': canInterpolateInputs=\"false\", its inputs use zero-order hold"
                 ));
             }
-            let real_in_links: Vec<usize> =
-                inputs.iter().copied().filter(|&l| links[l].ty == VarType::Real).collect();
-            let other_in_links: Vec<usize> =
-                inputs.iter().copied().filter(|&l| links[l].ty != VarType::Real).collect();
-            let real_out_signals: Vec<usize> =
-                outputs.iter().copied().filter(|&s| signals[s].ty == VarType::Real).collect();
-            let other_out_signals: Vec<usize> =
-                outputs.iter().copied().filter(|&s| signals[s].ty != VarType::Real).collect();
+            let real_in_links: Vec<usize> = inputs
+                .iter()
+                .copied()
+                .filter(|&l| links[l].ty == VarType::Real)
+                .collect();
+            let other_in_links: Vec<usize> = inputs
+                .iter()
+                .copied()
+                .filter(|&l| links[l].ty != VarType::Real)
+                .collect();
+            let real_out_signals: Vec<usize> = outputs
+                .iter()
+                .copied()
+                .filter(|&s| signals[s].ty == VarType::Real)
+                .collect();
+            let other_out_signals: Vec<usize> = outputs
+                .iter()
+                .copied()
+                .filter(|&s| signals[s].ty != VarType::Real)
+                .collect();
             units.push(UnitRt {
                 name,
                 path: fmu.path.clone(),
@@ -452,7 +499,9 @@ impl System {
         }
 
         // Stepped units and their sweep order.
-        let stepped: Vec<usize> = (0..units.len()).filter(|&u| !units[u].feedthrough).collect();
+        let stepped: Vec<usize> = (0..units.len())
+            .filter(|&u| !units[u].feedthrough)
+            .collect();
         let order: Vec<usize> = match &scene.coupling.order {
             Some(list) => {
                 let mut order = Vec::new();
@@ -461,18 +510,36 @@ impl System {
                         let hint = closest(s.get_ref(), names.keys().map(String::as_str))
                             .map(|c| format!("; did you mean '{c}'?"))
                             .unwrap_or_default();
-                        return Err(scene.invalid(s.span(), format!("coupling.order: no unit named '{}'{hint}", s.get_ref())).into());
+                        return Err(scene
+                            .invalid(
+                                s.span(),
+                                format!("coupling.order: no unit named '{}'{hint}", s.get_ref()),
+                            )
+                            .into());
                     };
                     if units[u].feedthrough {
                         return Err(scene.invalid(s.span(), format!("coupling.order: '{}' is a direct-feedthrough unit, evaluated after the stepped units; leave it out", s.get_ref())).into());
                     }
                     if order.contains(&u) {
-                        return Err(scene.invalid(s.span(), format!("coupling.order lists '{}' twice", s.get_ref())).into());
+                        return Err(scene
+                            .invalid(
+                                s.span(),
+                                format!("coupling.order lists '{}' twice", s.get_ref()),
+                            )
+                            .into());
                     }
                     order.push(u);
                 }
                 if let Some(&missing) = stepped.iter().find(|u| !order.contains(u)) {
-                    return Err(scene.invalid(list.first().map(|s| s.span()).unwrap_or(0..0), format!("coupling.order misses the stepped unit '{}'", units[missing].name)).into());
+                    return Err(scene
+                        .invalid(
+                            list.first().map(|s| s.span()).unwrap_or(0..0),
+                            format!(
+                                "coupling.order misses the stepped unit '{}'",
+                                units[missing].name
+                            ),
+                        )
+                        .into());
                 }
                 order
             }
@@ -491,9 +558,14 @@ impl System {
             .collect();
         let mut tear = Vec::new();
         for (l, link) in links.iter().enumerate() {
-            let Some(&g) = position.get(&link.unit) else { continue };
+            let Some(&g) = position.get(&link.unit) else {
+                continue;
+            };
             let upstream = upstream_stepped(&units, &signals, &links, link.signal);
-            if upstream.iter().any(|u| position.get(u).is_none_or(|&gu| gu >= g)) {
+            if upstream
+                .iter()
+                .any(|u| position.get(u).is_none_or(|&gu| gu >= g))
+            {
                 tear.push(l);
             }
         }
@@ -520,11 +592,23 @@ impl System {
             let name = &links[l].name;
             let mut measures = Vec::new();
             let mut combine = scene::Combine::All;
-            let specific = scene.coupling.tolerances.iter().filter(|t| t.variable.get_ref() == name);
-            let wildcard = scene.coupling.tolerances.iter().filter(|t| t.variable.get_ref() == "*");
+            let specific = scene
+                .coupling
+                .tolerances
+                .iter()
+                .filter(|t| t.variable.get_ref() == name);
+            let wildcard = scene
+                .coupling
+                .tolerances
+                .iter()
+                .filter(|t| t.variable.get_ref() == "*");
             let chosen: Vec<_> = {
                 let s: Vec<_> = specific.collect();
-                if s.is_empty() { wildcard.collect() } else { s }
+                if s.is_empty() {
+                    wildcard.collect()
+                } else {
+                    s
+                }
             };
             for t in chosen {
                 if let Some(a) = t.absolute {
@@ -561,13 +645,22 @@ impl System {
 
     /// The unit order of Gauss–Seidel sweeps and Jacobi groups, names only.
     pub fn sweep_order(&self) -> Vec<&str> {
-        self.groups.iter().flatten().map(|&u| self.units[u].name.as_str()).collect()
+        self.groups
+            .iter()
+            .flatten()
+            .map(|&u| self.units[u].name.as_str())
+            .collect()
     }
 }
 
 /// Sweep order from the dependency graph: repeatedly the unit (scene order on ties) with the
 /// fewest inputs fed by stepped units not yet placed.
-fn graph_order(units: &[UnitRt], signals: &[Signal], links: &[Link], stepped: &[usize]) -> Vec<usize> {
+fn graph_order(
+    units: &[UnitRt],
+    signals: &[Signal],
+    links: &[Link],
+    stepped: &[usize],
+) -> Vec<usize> {
     let mut order: Vec<usize> = Vec::new();
     while order.len() < stepped.len() {
         let best = stepped
@@ -592,7 +685,12 @@ fn graph_order(units: &[UnitRt], signals: &[Signal], links: &[Link], stepped: &[
 }
 
 /// The stepped units whose outputs reach this signal (through feedthrough units).
-fn upstream_stepped(units: &[UnitRt], signals: &[Signal], links: &[Link], signal: usize) -> Vec<usize> {
+fn upstream_stepped(
+    units: &[UnitRt],
+    signals: &[Signal],
+    links: &[Link],
+    signal: usize,
+) -> Vec<usize> {
     let mut out = Vec::new();
     let mut stack = vec![signals[signal].unit];
     let mut seen = vec![false; units.len()];
@@ -631,7 +729,11 @@ fn article(c: Causality) -> &'static str {
     }
 }
 
-fn set_value(instance: &mut Instance, var: &VariableInfo, value: &toml::Value) -> Result<(), String> {
+fn set_value(
+    instance: &mut Instance,
+    var: &VariableInfo,
+    value: &toml::Value,
+) -> Result<(), String> {
     let vr = [var.value_reference];
     let r = match (var.ty, value) {
         (VarType::Real, toml::Value::Float(x)) => instance.set_real(&vr, &[*x]),
@@ -643,7 +745,10 @@ fn set_value(instance: &mut Instance, var: &VariableInfo, value: &toml::Value) -
         (VarType::Boolean, toml::Value::Boolean(b)) => instance.set_boolean(&vr, &[*b]),
         (VarType::String, toml::Value::String(s)) => instance.set_string(&vr, &[s.as_str()]),
         (ty, v) => {
-            return Err(format!("the variable is {ty:?}, the scene gives a {}", v.type_str()))
+            return Err(format!(
+                "the variable is {ty:?}, the scene gives a {}",
+                v.type_str()
+            ))
         }
     };
     r.map_err(|e| e.to_string())

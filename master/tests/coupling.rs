@@ -18,15 +18,27 @@ fn mean_iterations(acceleration: &str, name: &str) -> (f64, usize, f64) {
     let c = format!("scheme = \"jacobi\"\niterative = true\nhold = \"first\"\nmax_iterations = 200\nacceleration = {acceleration}\n{PAPER}");
     let text = common::oscillator_scene(1e-4, 0.02, &c, "");
     let (h, rows, s, _) = common::run_text(&text, name, RunOptions::default()).unwrap();
-    (s.mean_iterations(), s.stats.max_iterations, common::max_error(&h, &rows))
+    (
+        s.mean_iterations(),
+        s.stats.max_iterations,
+        common::max_error(&h, &rows),
+    )
 }
 
 #[test]
 fn aitken_and_iqn_ils_need_fewer_iterations_than_constant_relaxation_at_100_newton() {
-    let (constant, cmax, ce) = mean_iterations("{ method = \"constant\", omega = 0.35 }", "it-constant");
-    let (aitken, amax, ae) = mean_iterations("{ method = \"aitken\", initial_omega = 0.35 }", "it-aitken");
-    let (iqn, imax, ie) = mean_iterations("{ method = \"iqn-ils\", initial_omega = 0.35, reuse = 8 }", "it-iqn");
-    let (iqn0, i0max, _) = mean_iterations("{ method = \"iqn-ils\", initial_omega = 0.35, reuse = 0 }", "it-iqn0");
+    let (constant, cmax, ce) =
+        mean_iterations("{ method = \"constant\", omega = 0.35 }", "it-constant");
+    let (aitken, amax, ae) =
+        mean_iterations("{ method = \"aitken\", initial_omega = 0.35 }", "it-aitken");
+    let (iqn, imax, ie) = mean_iterations(
+        "{ method = \"iqn-ils\", initial_omega = 0.35, reuse = 8 }",
+        "it-iqn",
+    );
+    let (iqn0, i0max, _) = mean_iterations(
+        "{ method = \"iqn-ils\", initial_omega = 0.35, reuse = 0 }",
+        "it-iqn0",
+    );
     eprintln!("mean (max) iterations per macro step at 100 N, h = 1e-4 s:");
     eprintln!("  constant 0.35   {constant:.3} ({cmax})  error {ce:.3e}");
     eprintln!("  aitken          {aitken:.3} ({amax})  error {ae:.3e}");
@@ -40,23 +52,46 @@ fn aitken_and_iqn_ils_need_fewer_iterations_than_constant_relaxation_at_100_newt
 #[test]
 fn gauss_seidel_explicit_and_iterative_run_and_agree_with_exact_solution() {
     let c = "scheme = \"gauss-seidel\"\niterative = false";
-    let (h, rows, _, _) = common::run_text(&common::oscillator_scene(1e-4, 0.01, c, ""), "gs-explicit", RunOptions::default()).unwrap();
+    let (h, rows, _, _) = common::run_text(
+        &common::oscillator_scene(1e-4, 0.01, c, ""),
+        "gs-explicit",
+        RunOptions::default(),
+    )
+    .unwrap();
     let e_explicit = common::max_error(&h, &rows);
-    let c = format!("scheme = \"gauss-seidel\"\niterative = true\nhold = \"first\"\nacceleration = {{ method = \"iqn-ils\" }}\n[[coupling.tolerance]]\nvariable = \"*\"\nabsolute = 1e-3\n");
-    let (h, rows, s, dir) = common::run_text(&common::oscillator_scene(1e-4, 0.01, &c, ""), "gs-iterative", RunOptions::default()).unwrap();
+    let c = "scheme = \"gauss-seidel\"\niterative = true\nhold = \"first\"\nacceleration = { method = \"iqn-ils\" }\n[[coupling.tolerance]]\nvariable = \"*\"\nabsolute = 1e-3\n";
+    let (h, rows, s, dir) = common::run_text(
+        &common::oscillator_scene(1e-4, 0.01, c, ""),
+        "gs-iterative",
+        RunOptions::default(),
+    )
+    .unwrap();
     let e_iter = common::max_error(&h, &rows);
     let log = std::fs::read_to_string(dir.join("out/coupling.log")).unwrap();
     eprintln!("Gauss-Seidel explicit error {e_explicit:.3e}, iterative FOH error {e_iter:.3e}, mean iterations {:.2}", s.mean_iterations());
     // support.F_seat = pad.F_tie depends on the support's own end state: a tear variable in
     // Gauss-Seidel too.
-    assert!(log.contains("# tear variables [\"rail.F\", \"support.F_seat\"]"), "{log}");
+    assert!(
+        log.contains("# tear variables [\"rail.F\", \"support.F_seat\"]"),
+        "{log}"
+    );
     let c = "scheme = \"jacobi\"\niterative = false";
-    let (h, rows, _, _) = common::run_text(&common::oscillator_scene(1e-4, 0.01, c, ""), "jacobi-explicit", RunOptions::default()).unwrap();
+    let (h, rows, _, _) = common::run_text(
+        &common::oscillator_scene(1e-4, 0.01, c, ""),
+        "jacobi-explicit",
+        RunOptions::default(),
+    )
+    .unwrap();
     let e_jacobi = common::max_error(&h, &rows);
     eprintln!("explicit Jacobi error {e_jacobi:.3e}");
     // Explicit Gauss-Seidel feeds the support a pad force from rail(t + h) and support(t): less
     // accurate than Jacobi on this stiff pad, but first order.
-    let (h2, rows2, _, _) = common::run_text(&common::oscillator_scene(5e-5, 0.01, "scheme = \"gauss-seidel\"", ""), "gs-explicit-half", RunOptions::default()).unwrap();
+    let (h2, rows2, _, _) = common::run_text(
+        &common::oscillator_scene(5e-5, 0.01, "scheme = \"gauss-seidel\"", ""),
+        "gs-explicit-half",
+        RunOptions::default(),
+    )
+    .unwrap();
     let order = (e_explicit / common::max_error(&h2, &rows2)).log2();
     eprintln!("explicit Gauss-Seidel order {order:.3}");
     assert!((0.8..1.25).contains(&order), "{order}");
@@ -66,7 +101,10 @@ fn gauss_seidel_explicit_and_iterative_run_and_agree_with_exact_solution() {
 
 fn csv_bytes(parallel: bool, name: &str, c: &str) -> Vec<u8> {
     let text = common::oscillator_scene(1e-4, 0.005, c, "");
-    let opts = RunOptions { serial: !parallel, ..Default::default() };
+    let opts = RunOptions {
+        serial: !parallel,
+        ..Default::default()
+    };
     let (_, _, s, _) = common::run_text(&text, name, opts).unwrap();
     std::fs::read(s.csv).unwrap()
 }
@@ -95,8 +133,18 @@ fn rollback_reproduces_a_step_bit_for_bit() {
         inst.setup_experiment(0.0, None).unwrap();
         inst.enter_initialization_mode().unwrap();
         inst.exit_initialization_mode().unwrap();
-        let input = fmu.variables.iter().find(|v| v.causality == fmi::Causality::Input).unwrap().value_reference;
-        let outputs: Vec<u32> = fmu.variables.iter().filter(|v| v.causality == fmi::Causality::Output).map(|v| v.value_reference).collect();
+        let input = fmu
+            .variables
+            .iter()
+            .find(|v| v.causality == fmi::Causality::Input)
+            .unwrap()
+            .value_reference;
+        let outputs: Vec<u32> = fmu
+            .variables
+            .iter()
+            .filter(|v| v.causality == fmi::Causality::Output)
+            .map(|v| v.value_reference)
+            .collect();
         let trajectory = |inst: &mut master::fmu::Instance| {
             let mut all = Vec::new();
             for k in 0..20 {
@@ -127,14 +175,15 @@ fn rollback_reproduces_a_step_bit_for_bit() {
 #[test]
 fn nan_from_a_unit_stops_the_run_naming_unit_variable_and_time_and_keeps_the_csv() {
     let c = "iterative = true\n[[coupling.tolerance]]\nvariable = \"*\"\nabsolute = 100.0";
-    let text = common::oscillator_scene(1e-4, 0.01, c, "").replace("F_ext = -100000.0", "F_ext = -100000.0, nan_at = 0.0025");
+    let text = common::oscillator_scene(1e-4, 0.01, c, "")
+        .replace("F_ext = -100000.0", "F_ext = -100000.0, nan_at = 0.0025");
     let err = match common::run_text(&text, "nan", RunOptions::default()) {
         Err(e) => e,
         Ok(_) => panic!("a NaN must stop the run"),
     };
     let msg = err.to_string();
     eprintln!("{msg}");
-    assert!(matches!(err, MasterError::Coupling { .. }));
+    assert!(matches!(err, MasterError::Coupling(_)));
     assert!(msg.contains("non-finite exchanged value NaN"), "{msg}");
     assert!(msg.contains("unit 'rail', variable 'rail.x'"), "{msg}");
     assert!(msg.contains("at t = 0.0024"), "{msg}");
@@ -144,21 +193,29 @@ fn nan_from_a_unit_stops_the_run_naming_unit_variable_and_time_and_keeps_the_csv
     let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("runs/nan/out");
     let (_, rows) = master::output::read_csv(&dir.join("results.csv")).unwrap();
     assert_eq!(rows.len(), 25);
-    assert!(std::fs::read_to_string(dir.join("coupling.log")).unwrap().contains("# FAILED"));
+    assert!(std::fs::read_to_string(dir.join("coupling.log"))
+        .unwrap()
+        .contains("# FAILED"));
 }
 
 #[test]
 fn non_convergence_reports_step_iterations_and_residual_history() {
     let c = "iterative = true\nmax_iterations = 3\nacceleration = { method = \"constant\", omega = 0.35 }\n[[coupling.tolerance]]\nvariable = \"*\"\nabsolute = 100.0";
     let text = common::oscillator_scene(1e-4, 0.01, c, "");
-    let err = common::run_text(&text, "noconv", RunOptions::default()).err().expect("must fail");
+    let err = common::run_text(&text, "noconv", RunOptions::default()).expect_err("must fail");
     let msg = err.to_string();
     eprintln!("{msg}");
-    assert!(msg.contains("no convergence in max_iterations = 3"), "{msg}");
+    assert!(
+        msg.contains("no convergence in max_iterations = 3"),
+        "{msg}"
+    );
     assert!(msg.contains("macro step 1,"), "{msg}");
     assert!(msg.contains("iteration 3"), "{msg}");
     assert!(msg.contains("     3: "), "{msg}");
-    assert!(msg.contains("variable 'support.F_seat'") || msg.contains("variable 'rail.F'"), "{msg}");
+    assert!(
+        msg.contains("variable 'support.F_seat'") || msg.contains("variable 'rail.F'"),
+        "{msg}"
+    );
 }
 
 #[test]
@@ -166,7 +223,12 @@ fn step_halving_rescues_a_step_that_does_not_converge() {
     let c = "iterative = true\nmax_iterations = 6\nmax_halvings = 6\nacceleration = { method = \"constant\", omega = 0.35 }\n[[coupling.tolerance]]\nvariable = \"*\"\nabsolute = 100.0";
     let text = common::oscillator_scene(2e-4, 0.004, c, "");
     let (h, rows, s, _) = common::run_text(&text, "halving", RunOptions::default()).unwrap();
-    eprintln!("halvings {}, steps {}, error {:.3e}", s.stats.halvings, s.stats.steps, common::max_error(&h, &rows));
+    eprintln!(
+        "halvings {}, steps {}, error {:.3e}",
+        s.stats.halvings,
+        s.stats.steps,
+        common::max_error(&h, &rows)
+    );
     assert!(s.stats.halvings > 0);
     assert_eq!(rows.len(), 21, "rows are written on the scene's grid only");
 }
@@ -174,22 +236,45 @@ fn step_halving_rescues_a_step_that_does_not_converge() {
 #[test]
 fn fmu_error_status_stops_with_the_fmus_formatted_message() {
     let text = common::oscillator_scene(1e-4, 0.01, "", "").replace("m = 50.0", "m = -1.0");
-    let err = common::run_text(&text, "fmu-error", RunOptions::default()).err().expect("must fail");
+    let err = common::run_text(&text, "fmu-error", RunOptions::default()).expect_err("must fail");
     let msg = err.to_string();
-    assert!(msg.contains("unit 'rail': fmi2ExitInitializationMode returned fmi2Error"), "{msg}");
+    assert!(
+        msg.contains("unit 'rail': fmi2ExitInitializationMode returned fmi2Error"),
+        "{msg}"
+    );
     // Formatted by the C logger shim (vsnprintf), not the raw "%g".
-    assert!(msg.contains("mass m = -1 kg must be positive (x0 = 0 m)"), "{msg}");
+    assert!(
+        msg.contains("mass m = -1 kg must be positive (x0 = 0 m)"),
+        "{msg}"
+    );
 }
 
 #[test]
 fn iterative_scheme_refuses_a_unit_without_state_get_set_and_explicit_accepts_it() {
-    let no_state = common::mass_variant("nostate", |xml| xml.replace("canGetAndSetFMUstate=\"true\"", "canGetAndSetFMUstate=\"false\""));
+    let no_state = common::mass_variant("nostate", |xml| {
+        xml.replace(
+            "canGetAndSetFMUstate=\"true\"",
+            "canGetAndSetFMUstate=\"false\"",
+        )
+    });
     let c = "iterative = true\n[[coupling.tolerance]]\nvariable = \"*\"\nabsolute = 100.0";
-    let text = common::oscillator_scene(1e-4, 0.002, c, "").replace(&common::mass().display().to_string(), &no_state.display().to_string());
-    let msg = common::run_text(&text, "nostate-it", RunOptions::default()).err().expect("must fail").to_string();
-    assert!(msg.contains("unit 'rail'") && msg.contains("canGetAndSetFMUstate=\"false\": iterative coupling needs rollback"), "{msg}");
+    let text = common::oscillator_scene(1e-4, 0.002, c, "").replace(
+        &common::mass().display().to_string(),
+        &no_state.display().to_string(),
+    );
+    let msg = common::run_text(&text, "nostate-it", RunOptions::default())
+        .expect_err("must fail")
+        .to_string();
+    assert!(
+        msg.contains("unit 'rail'")
+            && msg.contains("canGetAndSetFMUstate=\"false\": iterative coupling needs rollback"),
+        "{msg}"
+    );
     assert!(msg.contains("scene.toml:"), "{msg}");
-    let text = common::oscillator_scene(1e-4, 0.002, "iterative = false", "").replace(&common::mass().display().to_string(), &no_state.display().to_string());
+    let text = common::oscillator_scene(1e-4, 0.002, "iterative = false", "").replace(
+        &common::mass().display().to_string(),
+        &no_state.display().to_string(),
+    );
     common::run_text(&text, "nostate-ex", RunOptions::default()).unwrap();
 }
 
@@ -201,14 +286,26 @@ fn resume_from_a_checkpoint_gives_the_same_results_as_an_uninterrupted_run() {
     let full_csv = std::fs::read(&full.csv).unwrap();
     let full_log = std::fs::read_to_string(&full.coupling_log).unwrap();
     // Killed after 23 steps, with checkpoints every 10: resume from step 20.
-    let opts = RunOptions { checkpoint_every: Some(10), stop_after: Some(23), ..Default::default() };
+    let opts = RunOptions {
+        checkpoint_every: Some(10),
+        stop_after: Some(23),
+        ..Default::default()
+    };
     let (_, rows, _, dir) = common::run_text(&text, "ckpt-part", opts).unwrap();
     assert_eq!(rows.len(), 24);
     let mut m = Master::resume(&dir.join("out/checkpoint"), RunOptions::default()).unwrap();
     let resumed = m.run().unwrap();
     let resumed_csv = std::fs::read(&resumed.csv).unwrap();
     assert_eq!(full_csv, resumed_csv, "CSV after resume differs");
-    let step_lines = |log: &str| log.lines().filter(|l| !l.starts_with('#')).map(str::to_owned).collect::<Vec<_>>();
-    assert_eq!(step_lines(&full_log), step_lines(&std::fs::read_to_string(&resumed.coupling_log).unwrap()));
+    let step_lines = |log: &str| {
+        log.lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(str::to_owned)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(
+        step_lines(&full_log),
+        step_lines(&std::fs::read_to_string(&resumed.coupling_log).unwrap())
+    );
     assert_eq!(resumed.stats.iterations, full.stats.iterations);
 }

@@ -25,7 +25,8 @@ fn rust_and_fmpy_masters_agree_within_the_coupling_tolerance() {
             "scheme = \"jacobi\"\niterative = true\nhold = \"{hold}\"\nmax_iterations = 100\nacceleration = {{ method = \"constant\", omega = 0.35 }}\n[[coupling.tolerance]]\nvariable = \"*\"\nabsolute = 100.0\n"
         );
         let text = common::oscillator_scene(1e-4, 0.01, &c, "");
-        let (headers, rows, summary, dir) = common::run_text(&text, name, RunOptions::default()).unwrap();
+        let (headers, rows, summary, dir) =
+            common::run_text(&text, name, RunOptions::default()).unwrap();
         let py_csv = dir.join("py.csv");
         let out = Command::new("python3")
             .arg(common::workspace().join("tools/py_master.py"))
@@ -34,30 +35,54 @@ fn rust_and_fmpy_masters_agree_within_the_coupling_tolerance() {
             .arg(&py_csv)
             .output()
             .unwrap();
-        assert!(out.status.success(), "py_master failed: {}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "py_master failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         eprintln!("{}", String::from_utf8_lossy(&out.stdout).trim());
         let (py_headers, py_rows) = master::output::read_csv(&py_csv).unwrap();
         assert_eq!(headers, py_headers);
         assert_eq!(rows.len(), py_rows.len());
         let col = |n: &str| headers.iter().position(|h| h == n).unwrap();
         let f = col("pad.F_tie");
-        let max_force_diff = rows.iter().zip(&py_rows).map(|(a, b)| (a[f] - b[f]).abs()).fold(0.0, f64::max);
+        let max_force_diff = rows
+            .iter()
+            .zip(&py_rows)
+            .map(|(a, b)| (a[f] - b[f]).abs())
+            .fold(0.0, f64::max);
         let max_u_diff = rows
             .iter()
             .zip(&py_rows)
-            .map(|(a, b)| (a[col("support.u_tie")] - b[col("support.u_tie")]).abs().max((a[col("rail.x")] - b[col("rail.x")]).abs()))
+            .map(|(a, b)| {
+                (a[col("support.u_tie")] - b[col("support.u_tie")])
+                    .abs()
+                    .max((a[col("rail.x")] - b[col("rail.x")]).abs())
+            })
             .fold(0.0, f64::max);
-        let max_u = rows.iter().map(|r| r[col("rail.x")].abs()).fold(0.0, f64::max);
+        let max_u = rows
+            .iter()
+            .map(|r| r[col("rail.x")].abs())
+            .fold(0.0, f64::max);
         eprintln!(
             "{hold} hold: Rust mean iterations {:.3}; max |F_tie rust - fmpy| = {max_force_diff:.3e} N, max |u rust - fmpy| = {max_u_diff:.3e} m (of {max_u:.3e} m)",
             summary.mean_iterations()
         );
         let py_stdout = String::from_utf8_lossy(&out.stdout).to_string();
         assert!(
-            py_stdout.contains(&format!("{:.3} iterations per step", summary.mean_iterations())),
+            py_stdout.contains(&format!(
+                "{:.3} iterations per step",
+                summary.mean_iterations()
+            )),
             "iteration counts differ: {py_stdout}"
         );
-        assert!(max_force_diff <= 100.0, "force differs by {max_force_diff} N");
-        assert!(max_u_diff <= 1e-6 * max_u, "displacement differs by {max_u_diff} m");
+        assert!(
+            max_force_diff <= 100.0,
+            "force differs by {max_force_diff} N"
+        );
+        assert!(
+            max_u_diff <= 1e-6 * max_u,
+            "displacement differs by {max_u_diff} m"
+        );
     }
 }

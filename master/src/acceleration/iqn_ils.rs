@@ -69,7 +69,9 @@ impl IqnIls {
             let r = qr.r();
             let bad = (0..m).find(|&i| {
                 let norm = v.column(i).norm();
-                !(r[(i, i)].abs() > self.filter * norm) || norm == 0.0
+                r[(i, i)].abs().partial_cmp(&(self.filter * norm))
+                    != Some(std::cmp::Ordering::Greater)
+                    || norm == 0.0
             });
             if let Some(i) = bad {
                 columns.remove(i);

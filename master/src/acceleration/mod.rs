@@ -57,10 +57,7 @@ mod tests {
 
     /// G(x) = A x + b with a contraction that plain fixed-point iteration handles slowly.
     fn g(x: &[f64]) -> Vec<f64> {
-        vec![
-            0.9 * x[0] - 0.3 * x[1] + 1.0,
-            0.2 * x[0] + 0.8 * x[1] - 2.0,
-        ]
+        vec![0.9 * x[0] - 0.3 * x[1] + 1.0, 0.2 * x[0] + 0.8 * x[1] - 2.0]
     }
 
     fn iterations(acc: &mut dyn Acceleration) -> usize {

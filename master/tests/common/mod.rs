@@ -11,7 +11,10 @@ use std::process::Command;
 use std::sync::OnceLock;
 
 pub fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
 }
 
 pub fn fmu_dir() -> PathBuf {
@@ -30,7 +33,11 @@ pub fn fmu_dir() -> PathBuf {
                 .expect("running cargo xtask fmu");
             assert!(status.success(), "cargo xtask fmu failed");
         }
-        assert!(dir.join("pad.fmu").is_file(), "no pad.fmu in {}", dir.display());
+        assert!(
+            dir.join("pad.fmu").is_file(),
+            "no pad.fmu in {}",
+            dir.display()
+        );
         dir
     })
     .clone()
@@ -49,7 +56,8 @@ pub fn lumped() -> PathBuf {
 pub fn mass() -> PathBuf {
     static FMU: OnceLock<PathBuf> = OnceLock::new();
     FMU.get_or_init(|| {
-        let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("mass-fmu-{}", std::process::id()));
+        let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+            .join(format!("mass-fmu-{}", std::process::id()));
         let bin = out.join("binaries").join("linux64");
         std::fs::create_dir_all(&bin).unwrap();
         let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/c/mass.c");
@@ -68,8 +76,10 @@ pub fn mass() -> PathBuf {
         let mut zip = zip::ZipWriter::new(file);
         let opts = zip::write::SimpleFileOptions::default();
         zip.start_file("modelDescription.xml", opts).unwrap();
-        zip.write_all(&std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/c/mass.xml")).unwrap())
-            .unwrap();
+        zip.write_all(
+            &std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/c/mass.xml")).unwrap(),
+        )
+        .unwrap();
         zip.add_directory("binaries/linux64/", opts).unwrap();
         zip.start_file("binaries/linux64/mass.so", opts).unwrap();
         zip.write_all(&std::fs::read(&so).unwrap()).unwrap();
@@ -145,13 +155,18 @@ variable = "pad.F_tie"
     )
 }
 
+/// CSV headers, CSV rows, the summary, and the run folder.
+pub type RunResult = (Vec<String>, Vec<Vec<f64>>, master::run::Summary, PathBuf);
+
 /// Runs scene text in a fresh folder; returns the CSV (headers, rows) and the summary.
 pub fn run_text(
     text: &str,
     name: &str,
     options: master::run::RunOptions,
-) -> Result<(Vec<String>, Vec<Vec<f64>>, master::run::Summary, PathBuf), master::MasterError> {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("runs").join(name);
+) -> Result<RunResult, master::MasterError> {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("runs")
+        .join(name);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("scene.toml");
@@ -208,7 +223,10 @@ pub fn max_error(headers: &[String], rows: &[Vec<f64>]) -> f64 {
     let (cx, cu) = (col("rail.x"), col("support.u_tie"));
     let times: Vec<f64> = rows.iter().map(|r| r[0]).collect();
     let ex = exact(&times);
-    let scale = ex.iter().map(|e| e[0].abs().max(e[1].abs())).fold(0.0, f64::max);
+    let scale = ex
+        .iter()
+        .map(|e| e[0].abs().max(e[1].abs()))
+        .fold(0.0, f64::max);
     rows.iter()
         .zip(&ex)
         .map(|(r, e)| (r[cx] - e[0]).abs().max((r[cu] - e[1]).abs()))
