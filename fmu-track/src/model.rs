@@ -23,6 +23,10 @@ use crate::vehicle::{CarDynamics, CAR_DOFS};
 use crate::wheel_rail::HertzContact;
 use serde::{Deserialize, Serialize};
 
+/// Largest ω_max·Δt accepted for the rail (Zhai's scheme is stable below 2 undamped, ≈ 1.8 with
+/// light damping; parameters.md §4).
+pub const STABILITY_MARGIN: f64 = 1.8;
+
 /// Default inner integration step (s), chosen by the convergence study in docs/track.md.
 pub const DEFAULT_INNER_DT: f64 = 2.5e-5;
 
@@ -218,6 +222,18 @@ impl System {
             tp.rail_bending_stiffness(),
             tp.rail_mass_per_length,
         );
+        let omega_max = rail.max_frequency(tp.pad_stiffness);
+        if run.inner_dt * omega_max > STABILITY_MARGIN {
+            return Err(TrackError::InvalidParameter {
+                what: "run.inner_dt",
+                location: format!(
+                    "run parameters; the rail's highest frequency is {omega_max:.0} rad/s, so the explicit step must stay below {:.3e} s",
+                    STABILITY_MARGIN / omega_max
+                ),
+                value: run.inner_dt,
+                rule: "is too large for the explicit integrator (needs omega_max*dt <= 1.8): lower it or use fewer elements_per_bay",
+            });
+        }
         let n_rail = rail.n_dof();
         let coupled = tp.coupled_tie.checked_sub(1);
         let mut slot_tie = Vec::new();

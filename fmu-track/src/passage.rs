@@ -38,6 +38,13 @@ pub fn record_passage(
     tail: f64,
 ) -> Result<PassageRecord, TrackError> {
     let t_end = model.passage_end_time() + tail;
+    if !t_end.is_finite() {
+        return Err(TrackError::BadStep {
+            what: "passage end time",
+            value: t_end,
+            extra: ": a passage needs a train speed > 0",
+        });
+    }
     let mut rec = PassageRecord::default();
     let n = ((t_end - model.time()) / h).ceil().max(0.0) as usize;
     for _ in 0..n {

@@ -207,6 +207,41 @@ impl RailBeam {
     pub fn kinetic_energy(&self, qdot: &[f64]) -> f64 {
         0.5 * self.mass.quadratic_form(qdot)
     }
+
+    /// Highest natural frequency ω_max (rad/s) of the rail on grounded seat springs
+    /// `seat_stiffness` (N/m) at every crosstie, by power iteration on M⁻¹K with the Rayleigh
+    /// quotient (a lower bound that converges from below; 400 iterations reach < 1 % here).
+    /// It sets the explicit step limit Δt < 2/ω_max.
+    pub fn max_frequency(&self, seat_stiffness: f64) -> f64 {
+        let n = self.n_dof();
+        let mut v: Vec<f64> = (0..n)
+            .map(|k| if (k / 2) % 2 == 0 { 1.0 } else { -1.0 } * (1.0 + 0.1 * (k % 7) as f64))
+            .collect();
+        let mut kv = vec![0.0; n];
+        let mut lambda = 0.0;
+        for _ in 0..400 {
+            for &d in &self.constrained {
+                v[d] = 0.0;
+            }
+            self.stiffness.neg_mul_vec(&v, &mut kv);
+            kv.iter_mut().for_each(|x| *x = -*x);
+            for &node in &self.tie_node {
+                kv[2 * node] += seat_stiffness * v[2 * node];
+            }
+            let vkv: f64 = v.iter().zip(&kv).map(|(a, b)| a * b).sum();
+            let vmv = self.mass.quadratic_form(&v);
+            lambda = vkv / vmv;
+            self.accelerations_in_place(&mut kv);
+            let norm = kv.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if norm == 0.0 || !norm.is_finite() {
+                break;
+            }
+            for (a, b) in v.iter_mut().zip(&kv) {
+                *a = b / norm;
+            }
+        }
+        lambda.max(0.0).sqrt()
+    }
 }
 
 #[cfg(test)]
@@ -221,6 +256,15 @@ mod tests {
             let x = r.nodes()[r.tie_dof(i) / 2];
             assert!((x - (i as f64 + 1.0) * 0.61).abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn highest_frequency_matches_the_dense_eigenvalue_analysis() {
+        // Reference: eigenvalues of the assembled matrices (numpy, 30 ties at 0.61 m, Zhai rail,
+        // pads 6.5e7 N/m grounded): omega_max = 44,588 rad/s with one element per bay.
+        let r = RailBeam::new(30, 0.61, 1, 2.059e11 * 3.217e-5, 60.64);
+        let w = r.max_frequency(6.5e7);
+        assert!((w / 44_587.66 - 1.0).abs() < 0.01, "{w}");
     }
 
     #[test]

@@ -282,9 +282,26 @@ fn a_wheel_thrown_off_the_rail_is_a_clear_error_not_a_panic() {
 }
 
 #[test]
-fn an_unstable_inner_step_is_reported_not_returned_as_nan() {
+fn an_inner_step_beyond_the_rail_stability_limit_is_refused_with_the_limit() {
     let mut cfg = ModelConfig::default();
-    cfg.run.inner_dt = 1e-4; // above the explicit limit 2/omega_max = 4.5e-5 s
+    cfg.run.inner_dt = 1e-4; // above 1.8/omega_max = 4.0e-5 s
+    let e = TrainTrackModel::new(cfg).unwrap_err().to_string();
+    println!("{e}");
+    assert!(e.contains("run.inner_dt") && e.contains("rad/s"), "{e}");
+}
+
+#[test]
+fn an_unstable_vehicle_is_reported_not_returned_as_nan() {
+    // A primary suspension of 1e14 N/m on a 1.8 t wheelset (omega ~ 2.3e5 rad/s) is far beyond
+    // the 2.5e-5 s step: the blow-up must end in an error, with finite outputs until then.
+    let mut train = TrainSpec::acela();
+    if let TrainSpec::Multibody { cars, .. } = &mut train {
+        cars[0].primary_stiffness = 1e14;
+    }
+    let cfg = ModelConfig {
+        train,
+        ..ModelConfig::default()
+    };
     let mut m = TrainTrackModel::new(cfg).unwrap();
     let mut got = None;
     for _ in 0..2000 {
@@ -298,6 +315,7 @@ fn an_unstable_inner_step_is_reported_not_returned_as_nan() {
         }
     }
     let e = got.expect("instability must be detected");
+    println!("{e}");
     assert!(matches!(e, TrackError::NonFinite { .. }), "{e:?}");
     assert!(e.to_string().contains("inner_dt"));
 }
