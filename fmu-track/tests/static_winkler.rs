@@ -81,3 +81,41 @@ fn wheel_load_at_rest_deflects_the_rail_as_the_winkler_beam_within_2_percent() {
         w.seat_load()
     );
 }
+
+#[test]
+fn a_moving_load_far_below_the_critical_speed_deflects_the_rail_as_the_static_winkler_beam() {
+    // v = 49 m/s vs v_cr = (4 k EI / m^2)^(1/4) ~ 750 m/s: quasi-static, amplification ~ (v/v_cr)^2.
+    let track = zhai_winkler_track(30);
+    let v_cr = fmu_track::analytic::critical_speed(&track);
+    let wheel_load = 100e3;
+    let w = Winkler::new(&track, wheel_load);
+    let mut m = fmu_track::TrainTrackModel::new(fmu_track::ModelConfig {
+        track,
+        train: fmu_track::TrainSpec::MovingLoads {
+            name: "one axle".into(),
+            axles: vec![fmu_track::AxleLoad {
+                offset: 0.0,
+                load: 2.0 * wheel_load,
+            }],
+        },
+        ..fmu_track::ModelConfig::default()
+    })
+    .unwrap();
+    let rec = fmu_track::passage::record_passage(&mut m, 15, 1e-4, 0.0).unwrap();
+    let peak = -rec
+        .rail_displacement
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    println!(
+        "moving load at {:.1} m/s (v_cr {v_cr:.0} m/s): peak rail deflection at crosstie 15 {:.4} mm, static Winkler {:.4} mm",
+        m.config().run.speed,
+        peak * 1e3,
+        w.max_deflection() * 1e3
+    );
+    assert!(
+        (peak / w.max_deflection() - 1.0).abs() < 0.02,
+        "{peak} vs {}",
+        w.max_deflection()
+    );
+}
