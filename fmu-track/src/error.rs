@@ -3,6 +3,8 @@
 use thiserror::Error;
 
 /// Everything that can go wrong building or stepping the train–track model.
+/// (Variant fields are what the message names; they carry no further meaning.)
+#[allow(missing_docs)]
 #[derive(Debug, Error)]
 pub enum TrackError {
     /// A train or configuration file could not be read.

@@ -16,7 +16,8 @@ use crate::Irregularity;
 use fmi::{CoSimModel, InputSlopes, Log, ModelError, ModelResult, UnitInfo, Variable};
 use serde::{Deserialize, Serialize};
 
-/// Value references of the track unit.
+/// Value references of the track unit (names and meanings: the variable table below).
+#[allow(missing_docs)]
 pub mod vr {
     pub const TIE_SPACING: u32 = 0;
     pub const RAIL_E: u32 = 1;

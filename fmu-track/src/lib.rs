@@ -19,6 +19,7 @@
 
 // Numeric kernels index several arrays in lockstep; index loops read like the equations.
 #![allow(clippy::needless_range_loop)]
+#![warn(missing_docs)]
 
 pub mod analysis;
 pub mod analytic;

@@ -58,8 +58,11 @@ impl Default for RunParams {
 /// Everything that defines a model instance.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ModelConfig {
+    /// Track and coupling-port parameters.
     pub track: TrackParams,
+    /// Speed, start position, inner step, lift-off limit.
     pub run: RunParams,
+    /// The train (multibody cars or moving loads).
     pub train: TrainSpec,
     /// Vertical rail irregularity; `None` = smooth rail (default).
     pub irregularity: Option<Irregularity>,

@@ -136,9 +136,19 @@ pub struct AxleLoad {
 #[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum TrainSpec {
     /// Multibody cars (10 DOF each) on Hertz contacts.
-    Multibody { name: String, cars: Vec<CarSpec> },
+    Multibody {
+        /// Train name (messages, reports).
+        name: String,
+        /// Cars front to back.
+        cars: Vec<CarSpec>,
+    },
     /// Constant axle forces at fixed spacings, no vehicle dynamics.
-    MovingLoads { name: String, axles: Vec<AxleLoad> },
+    MovingLoads {
+        /// Train name (messages, reports).
+        name: String,
+        /// Axles front to back.
+        axles: Vec<AxleLoad>,
+    },
 }
 
 /// ACELA power car (parameters.md §2). Masses: 91 t total, bogie and wheelset from the Chinese
