@@ -55,6 +55,15 @@ impl ContactParams {
 pub struct ContactTable {
     n: usize,
     table: Vec<ContactParams>,
+    /// Derived per pair: `[2ζ√k_n, 2ζ√k_t]` so that `c = that · √m*` needs one square root.
+    damping_unit: Vec<[f64; 2]>,
+}
+
+fn damping_unit(p: &ContactParams) -> [f64; 2] {
+    [
+        2.0 * p.damping_ratio * p.normal_stiffness.sqrt(),
+        2.0 * p.damping_ratio * p.shear_stiffness.sqrt(),
+    ]
 }
 
 impl ContactTable {
@@ -63,17 +72,25 @@ impl ContactTable {
         ContactTable {
             n,
             table: vec![params; n * n],
+            damping_unit: vec![damping_unit(&params); n * n],
         }
     }
     /// Sets the parameters of material pair (a, b) and (b, a).
     pub fn set(&mut self, a: usize, b: usize, params: ContactParams) {
         self.table[a * self.n + b] = params;
         self.table[b * self.n + a] = params;
+        self.damping_unit[a * self.n + b] = damping_unit(&params);
+        self.damping_unit[b * self.n + a] = damping_unit(&params);
     }
     /// Parameters for material pair (a, b).
     #[inline]
     pub fn get(&self, a: usize, b: usize) -> &ContactParams {
         &self.table[a * self.n + b]
+    }
+    /// `[2ζ√k_n, 2ζ√k_t]` for material pair (a, b).
+    #[inline]
+    pub fn damping_unit(&self, a: usize, b: usize) -> [f64; 2] {
+        self.damping_unit[a * self.n + b]
     }
     /// Number of materials.
     pub fn materials(&self) -> usize {
@@ -92,8 +109,6 @@ pub struct ContactHistory {
     pub shear: Vec3,
     /// Common-plane cache of the narrow phase (normal from i to j).
     pub plane: PlaneCache,
-    /// Contact point at the last evaluation (m).
-    pub point: Vec3,
     /// Overlap at the last evaluation (m), 0 when apart.
     pub overlap: f64,
     /// Normal force magnitude at the last evaluation (N).
@@ -102,10 +117,13 @@ pub struct ContactHistory {
 
 /// Evaluates the contact law; returns the force on body j (N) and updates the history.
 ///
-/// `v_rel`: velocity of j relative to i at the contact point (m/s); `m_eff` (kg); `dt` (s).
+/// `v_rel`: velocity of j relative to i at the contact point (m/s); `m_eff` (kg); `dt` (s);
+/// `damping_unit` = `[2ζ√k_n, 2ζ√k_t]` from the table.
 #[inline]
+#[allow(clippy::too_many_arguments)]
 pub fn contact_force(
     p: &ContactParams,
+    damping_unit: [f64; 2],
     normal: Vec3,
     overlap: f64,
     v_rel: Vec3,
@@ -115,7 +133,8 @@ pub fn contact_force(
 ) -> Vec3 {
     let vn = v_rel.dot(normal);
     let vt = v_rel - normal * vn;
-    let c_n = 2.0 * p.damping_ratio * (m_eff * p.normal_stiffness).sqrt();
+    let sqrt_m = m_eff.sqrt();
+    let c_n = damping_unit[0] * sqrt_m;
     let fn_ = (p.normal_stiffness * overlap - c_n * vn).max(0.0);
     // rotate the spring onto the current tangent plane, keeping its length
     let mut u = h.shear;
@@ -129,7 +148,7 @@ pub fn contact_force(
         }
     }
     u += vt * dt;
-    let c_t = 2.0 * p.damping_ratio * (m_eff * p.shear_stiffness).sqrt();
+    let c_t = damping_unit[1] * sqrt_m;
     let mut ft = u * (-p.shear_stiffness) - vt * c_t;
     let ft2 = ft.norm_squared();
     let limit = p.friction * fn_;
@@ -207,7 +226,16 @@ mod tests {
         let n = Vec3::new(0.0, 0.0, 1.0);
         let mut f = Vec3::ZERO;
         for _ in 0..1000 {
-            f = contact_force(&p, n, 1e-4, Vec3::new(1.0, 0.0, 0.0), 1.0, 1e-5, &mut h);
+            f = contact_force(
+                &p,
+                [0.0; 2],
+                n,
+                1e-4,
+                Vec3::new(1.0, 0.0, 0.0),
+                1.0,
+                1e-5,
+                &mut h,
+            );
         }
         assert!((f.z - 100.0).abs() < 1e-12);
         assert!((f.x + 50.0).abs() < 1e-9);

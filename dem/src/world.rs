@@ -188,6 +188,7 @@ pub struct World {
     contacts: ContactTable,
     shapes: Vec<Shape>,
     props: Vec<BodyProps>,
+    hot: Vec<Hot>,
     walls: Vec<Wall>,
     loads: Vec<Vec<PointLoad>>,
     state: State,
@@ -200,12 +201,40 @@ pub struct World {
     trace: Vec<AccelerationSample>,
 }
 
+/// Compact per-body data read by the pair loops (one cache line instead of `BodyProps`).
+#[derive(Clone, Copy, Debug, Default)]
+struct Hot {
+    radius: f64,
+    inv_mass: f64,
+    mass: f64,
+    inv_inertia_max: f64,
+    scale: f64,
+    shape: u32,
+    material: u32,
+    poly: bool,
+}
+
+impl Hot {
+    fn of(p: &BodyProps) -> Hot {
+        Hot {
+            radius: p.radius,
+            inv_mass: p.inv_mass,
+            mass: p.mass,
+            inv_inertia_max: p.inv_inertia.max_abs(),
+            scale: p.scale,
+            shape: p.shape,
+            material: p.material,
+            poly: p.is_polyhedron,
+        }
+    }
+}
+
 struct Ctx<'a> {
+    hot: &'a [Hot],
     position: &'a [Vec3],
     velocity: &'a [Vec3],
     angular_velocity: &'a [Vec3],
     rotation: &'a [Mat3],
-    props: &'a [BodyProps],
     shapes: &'a [Shape],
     walls: &'a [Wall],
     contacts: &'a ContactTable,
@@ -217,13 +246,16 @@ impl Ctx<'_> {
         Pose {
             x: self.position[b],
             r: self.rotation[b],
-            s: self.props[b].scale,
+            s: self.hot[b].scale,
         }
     }
 
     #[inline]
     fn pair_geometry(&self, i: usize, j: usize, h: &mut ContactHistory) -> Option<ContactGeometry> {
-        let (pi, pj) = (&self.props[i], &self.props[j]);
+        let (pi, pj) = (&self.hot[i], &self.hot[j]);
+        if !pi.poly && !pj.poly {
+            return sphere_sphere(self.position[i], pi.radius, self.position[j], pj.radius);
+        }
         match (
             &self.shapes[pi.shape as usize],
             &self.shapes[pj.shape as usize],
@@ -259,22 +291,20 @@ impl Ctx<'_> {
             release(h);
             return PairOut::default();
         };
-        let (pi, pj) = (&self.props[i], &self.props[j]);
+        let (pi, pj) = (&self.hot[i], &self.hot[j]);
         let ri = g.point - self.position[i];
         let rj = g.point - self.position[j];
         let vi = self.velocity[i] + self.angular_velocity[i].cross(ri);
         let vj = self.velocity[j] + self.angular_velocity[j].cross(rj);
         let m_eff = 1.0 / (pi.inv_mass + pj.inv_mass);
-        let params = self
-            .contacts
-            .get(pi.material as usize, pj.material as usize);
-        let f = contact_force(params, g.normal, g.overlap, vj - vi, m_eff, dt, h);
-        h.point = g.point;
-        h.plane.normal = g.normal;
+        let (mi, mj) = (pi.material as usize, pj.material as usize);
+        let params = self.contacts.get(mi, mj);
+        let du = self.contacts.damping_unit(mi, mj);
+        let f = contact_force(params, du, g.normal, g.overlap, vj - vi, m_eff, dt, h);
         let mut torque_i = ri.cross(-f);
         let mut torque_j = rj.cross(f);
         if params.damping_ratio > 0.0 && g.patch.trace() > 0.0 {
-            let j_eff = 1.0 / (pi.inv_inertia.max_abs() + pj.inv_inertia.max_abs());
+            let j_eff = 1.0 / (pi.inv_inertia_max + pj.inv_inertia_max);
             let m = rocking_damping(
                 params,
                 g.normal,
@@ -294,8 +324,11 @@ impl Ctx<'_> {
 
     #[inline]
     fn wall_geometry(&self, b: usize, w: usize) -> Option<ContactGeometry> {
-        let p = &self.props[b];
+        let p = &self.hot[b];
         let wall = &self.walls[w];
+        if !p.poly {
+            return sphere_plane(self.position[b], p.radius, wall.point, wall.normal);
+        }
         match &self.shapes[p.shape as usize] {
             Shape::Sphere { .. } => {
                 sphere_plane(self.position[b], p.radius, wall.point, wall.normal)
@@ -319,19 +352,17 @@ impl Ctx<'_> {
             release(h);
             return WallOut::default();
         };
-        let p = &self.props[b];
+        let p = &self.hot[b];
         let r = g.point - self.position[b];
         let vb = self.velocity[b] + self.angular_velocity[b].cross(r);
-        let params = self
-            .contacts
-            .get(p.material as usize, self.walls[w].material);
+        let (mb, mw) = (p.material as usize, self.walls[w].material);
+        let params = self.contacts.get(mb, mw);
+        let du = self.contacts.damping_unit(mb, mw);
         // wall is the second body (at rest): relative velocity of wall w.r.t. body is −vb
-        let f = contact_force(params, g.normal, g.overlap, -vb, p.mass, dt, h);
-        h.point = g.point;
-        h.plane.normal = g.normal;
+        let f = contact_force(params, du, g.normal, g.overlap, -vb, p.mass, dt, h);
         let mut torque = r.cross(-f);
         if params.damping_ratio > 0.0 && g.patch.trace() > 0.0 {
-            let j_eff = 1.0 / p.inv_inertia.max_abs();
+            let j_eff = 1.0 / p.inv_inertia_max;
             // moment on the wall for relative spin −ω_b; the body gets the opposite
             torque -= rocking_damping(params, g.normal, &g.patch, -self.angular_velocity[b], j_eff);
         }
@@ -403,6 +434,7 @@ impl World {
             contacts,
             shapes: Vec::new(),
             props: Vec::new(),
+            hot: Vec::new(),
             walls: Vec::new(),
             loads: Vec::new(),
             state: State::empty(),
@@ -489,6 +521,7 @@ impl World {
             large: radius > self.config.large_body_radius,
             input_rotation,
         });
+        self.hot.push(Hot::of(&self.props[id]));
         let q = spec.orientation.mul(input_rotation).normalized();
         let st = &mut self.state;
         st.position.push(spec.position);
@@ -565,6 +598,7 @@ impl World {
         } else {
             Vec3::ZERO
         };
+        self.hot[body] = Hot::of(p);
         match motion {
             Motion::Fixed => {
                 self.state.velocity[body] = Vec3::ZERO;
@@ -580,6 +614,43 @@ impl World {
             Motion::Dynamic => {}
         }
         self.needs_rebuild = true;
+        Ok(())
+    }
+
+    /// Moves a body: centroid `position` (m) and orientation of its input frame. Contact
+    /// histories stay; the Verlet lists are rebuilt and forces recomputed before the next step.
+    pub fn set_pose(
+        &mut self,
+        body: BodyId,
+        position: Vec3,
+        orientation: Quat,
+    ) -> Result<(), DemError> {
+        let p = self.props.get(body).ok_or(DemError::UnknownIndex {
+            what: "body",
+            index: body,
+        })?;
+        self.state.position[body] = position;
+        self.state.orientation[body] = orientation.mul(p.input_rotation).normalized();
+        self.prepared = false;
+        self.needs_rebuild = true;
+        Ok(())
+    }
+
+    /// Sets a body's velocity (m/s) and angular velocity (rad/s, world).
+    pub fn set_velocity(
+        &mut self,
+        body: BodyId,
+        velocity: Vec3,
+        angular_velocity: Vec3,
+    ) -> Result<(), DemError> {
+        if body >= self.props.len() {
+            return Err(DemError::UnknownIndex {
+                what: "body",
+                index: body,
+            });
+        }
+        self.state.velocity[body] = velocity;
+        self.state.angular_velocity[body] = angular_velocity;
         Ok(())
     }
 
@@ -973,11 +1044,11 @@ impl World {
             ..
         } = &mut self.scratch;
         let ctx = Ctx {
+            hot: &self.hot,
             position,
             velocity,
             angular_velocity,
             rotation,
-            props: &self.props,
             shapes: &self.shapes,
             walls: &self.walls,
             contacts: &self.contacts,
@@ -1283,38 +1354,57 @@ impl World {
         e
     }
 
-    /// Active contacts with normals, points and forces (built on request).
+    /// Active contacts with normals, points and forces (built on request: the geometry is
+    /// re-evaluated from the current configuration on copies of the histories, so the probe
+    /// costs nothing while it is not called and never changes the run).
     pub fn contacts(&self) -> Vec<ContactRecord> {
         let mut out = Vec::new();
+        if !self.prepared || self.scratch.rotation.len() != self.props.len() {
+            return out;
+        }
+        let st = &self.state;
+        let ctx = Ctx {
+            hot: &self.hot,
+            position: &st.position,
+            velocity: &st.velocity,
+            angular_velocity: &st.angular_velocity,
+            rotation: &self.scratch.rotation,
+            shapes: &self.shapes,
+            walls: &self.walls,
+            contacts: &self.contacts,
+        };
         let s = &self.scratch;
-        for (k, pc) in self.state.pairs.iter().enumerate() {
+        for (k, pc) in st.pairs.iter().enumerate() {
             if pc.history.overlap > 0.0 {
-                let n = pc.history.plane.normal;
-                let f = s.pair_out.get(k).map(|o| o.force).unwrap_or(Vec3::ZERO);
-                out.push(ContactRecord {
-                    body: pc.i as usize,
-                    other: Counterpart::Body(pc.j as usize),
-                    normal: n,
-                    point: pc.history.point,
-                    overlap: pc.history.overlap,
-                    normal_force: pc.history.normal_force,
-                    tangential_force: f - n * f.dot(n),
-                });
+                let mut h = pc.history;
+                if let Some(g) = ctx.pair_geometry(pc.i as usize, pc.j as usize, &mut h) {
+                    let f = s.pair_out.get(k).map(|o| o.force).unwrap_or(Vec3::ZERO);
+                    out.push(ContactRecord {
+                        body: pc.i as usize,
+                        other: Counterpart::Body(pc.j as usize),
+                        normal: g.normal,
+                        point: g.point,
+                        overlap: pc.history.overlap,
+                        normal_force: pc.history.normal_force,
+                        tangential_force: f - g.normal * f.dot(g.normal),
+                    });
+                }
             }
         }
-        for (k, pc) in self.state.wall_pairs.iter().enumerate() {
+        for (k, pc) in st.wall_pairs.iter().enumerate() {
             if pc.history.overlap > 0.0 {
-                let n = pc.history.plane.normal;
-                let f = s.wall_out.get(k).map(|o| -o.force).unwrap_or(Vec3::ZERO);
-                out.push(ContactRecord {
-                    body: pc.i as usize,
-                    other: Counterpart::Wall(pc.j as usize),
-                    normal: n,
-                    point: pc.history.point,
-                    overlap: pc.history.overlap,
-                    normal_force: pc.history.normal_force,
-                    tangential_force: f - n * f.dot(n),
-                });
+                if let Some(g) = ctx.wall_geometry(pc.i as usize, pc.j as usize) {
+                    let f = s.wall_out.get(k).map(|o| -o.force).unwrap_or(Vec3::ZERO);
+                    out.push(ContactRecord {
+                        body: pc.i as usize,
+                        other: Counterpart::Wall(pc.j as usize),
+                        normal: g.normal,
+                        point: g.point,
+                        overlap: pc.history.overlap,
+                        normal_force: pc.history.normal_force,
+                        tangential_force: f - g.normal * f.dot(g.normal),
+                    });
+                }
             }
         }
         out

@@ -1,1 +1,431 @@
-fn main() {}
+//! Throughput benchmark: ~10,000 settled ballast-sized spheres and polyhedra (25.4–63.5 mm,
+//! 2650 kg/m³, k_n = 2 MN/m, Δt = 1e-5 s), 1 and 2 threads, with a LAMMPS-style stage
+//! breakdown, and the same sphere packing run in LAMMPS (gran/hooke/history) when `lmp` exists.
+//!
+//! Usage: `dem-bench [--steps N] [--count N] [--only spheres|polyhedra] [--no-lammps]`.
+//! Settled packings are cached under `$CARGO_TARGET_DIR/dem-bench-cache` (or `target/`).
+
+use dem::{
+    pour_into_box, settle, ContactParams, ContactTable, ParticleKind, PourSpec, Quat, SettleSpec,
+    SimConfig, Vec3, World,
+};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+struct Args {
+    steps: u64,
+    count: usize,
+    only: Option<String>,
+    lammps: bool,
+}
+
+fn parse_args() -> Args {
+    let mut a = Args {
+        steps: 2000,
+        count: 10_080,
+        only: None,
+        lammps: true,
+    };
+    let v: Vec<String> = std::env::args().skip(1).collect();
+    let mut i = 0;
+    while i < v.len() {
+        match v[i].as_str() {
+            "--steps" => {
+                a.steps = v[i + 1].parse().expect("--steps N");
+                i += 1;
+            }
+            "--count" => {
+                a.count = v[i + 1].parse().expect("--count N");
+                i += 1;
+            }
+            "--only" => {
+                a.only = Some(v[i + 1].clone());
+                i += 1;
+            }
+            "--no-lammps" => a.lammps = false,
+            other => panic!("unknown argument {other}"),
+        }
+        i += 1;
+    }
+    a
+}
+
+fn cache_dir() -> PathBuf {
+    let base = std::env::var("CARGO_TARGET_DIR").unwrap_or_else(|_| "target".into());
+    let d = Path::new(&base).join("dem-bench-cache");
+    std::fs::create_dir_all(&d).expect("create cache dir");
+    d
+}
+
+/// Benchmark contact parameters: seed-paper stiffness, μ = tan 31°, ζ = 0.05.
+fn params() -> ContactParams {
+    ContactParams::ballast()
+}
+
+fn box_for(kind: ParticleKind) -> Vec3 {
+    match kind {
+        ParticleKind::Sphere => Vec3::new(2.6, 1.3, 2.0),
+        ParticleKind::Polyhedron { .. } => Vec3::new(3.6, 1.8, 2.0),
+    }
+}
+
+/// The scene (deterministic); `dt` for the phase it is used in.
+fn build(kind: ParticleKind, count: usize, dt: f64) -> World {
+    let cfg = SimConfig {
+        time_step: dt,
+        ..SimConfig::default()
+    };
+    let mut w = World::new(cfg, ContactTable::uniform(1, params())).expect("world");
+    let spec = PourSpec {
+        seed: 2026,
+        initial_speed: 0.5,
+        ..PourSpec::ballast(count, kind, Vec3::ZERO, box_for(kind))
+    };
+    pour_into_box(&mut w, &spec).expect("pour");
+    w
+}
+
+fn settled(name: &str, kind: ParticleKind, count: usize) -> World {
+    let path = cache_dir().join(format!("{name}-{count}.poses"));
+    let mut w = build(kind, count, 1e-5);
+    if let Ok(bytes) = std::fs::read(&path) {
+        if let Ok(poses) = postcard::from_bytes::<Vec<(Vec3, Quat, Vec3, Vec3)>>(&bytes) {
+            if poses.len() == w.body_count() {
+                for (b, (x, q, v, om)) in poses.into_iter().enumerate() {
+                    w.set_pose(b, x, q).expect("pose");
+                    w.set_velocity(b, v, om).expect("velocity");
+                }
+                w.initialize().expect("initialize");
+                println!("{name}: settled packing read from {}", path.display());
+                return w;
+            }
+        }
+    }
+    println!(
+        "{name}: settling {count} particles (cached afterwards in {})",
+        path.display()
+    );
+    let t0 = Instant::now();
+    // deposition: larger step (within the stable limit), local damping
+    let (crit, _) = w.critical_time_step();
+    let dt_settle = (0.45 * crit).min(4e-5);
+    w.set_time_step(dt_settle).expect("settle step");
+    let report = settle(
+        &mut w,
+        &SettleSpec {
+            kinetic_energy_per_body: 1e-6,
+            max_time: 1.5,
+            check_every: 500,
+            local_damping: 0.7,
+        },
+    )
+    .expect("settle");
+    w.set_time_step(1e-5).expect("benchmark step");
+    println!(
+        "{name}: settled={} after {:.3} s simulated ({} steps at {:.1e} s) in {:.1} s wall; KE {:.3e} J",
+        report.settled,
+        report.time,
+        report.steps,
+        dt_settle,
+        t0.elapsed().as_secs_f64(),
+        report.kinetic_energy
+    );
+    let poses: Vec<(Vec3, Quat, Vec3, Vec3)> = (0..w.body_count())
+        .map(|b| {
+            (
+                w.position(b),
+                w.orientation(b),
+                w.velocity(b),
+                w.angular_velocity(b),
+            )
+        })
+        .collect();
+    let bytes = postcard::to_allocvec(&poses).expect("serialize");
+    std::fs::write(&path, bytes).expect("write cache");
+    w
+}
+
+struct Measure {
+    threads: usize,
+    rate_per_core: f64,
+    profile: dem::Profile,
+    wall: f64,
+}
+
+fn measure(name: &str, kind: ParticleKind, count: usize, threads: usize, steps: u64) -> Measure {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("pool");
+    pool.install(|| {
+        let mut w = settled(name, kind, count);
+        w.run(100).expect("warm-up");
+        w.reset_profile();
+        let t0 = Instant::now();
+        w.run(steps).expect("run");
+        let wall = t0.elapsed().as_secs_f64();
+        let n = w.body_count() as f64;
+        Measure {
+            threads,
+            rate_per_core: n * steps as f64 / wall / threads as f64,
+            profile: *w.profile(),
+            wall,
+        }
+    })
+}
+
+fn profile_split(name: &str, kind: ParticleKind, count: usize, steps: u64) -> dem::Profile {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("pool");
+    pool.install(|| {
+        let mut w = settled(name, kind, count);
+        w.set_profiling(true);
+        w.run(50).expect("warm-up");
+        w.reset_profile();
+        w.run(steps).expect("run");
+        *w.profile()
+    })
+}
+
+fn contact_stats(name: &str, kind: ParticleKind, count: usize) -> (f64, f64, f64) {
+    let w = settled(name, kind, count);
+    let (pairs, touching, _wall_pairs, wall_touching) = w.contact_counts();
+    let n = w.body_count() as f64;
+    let top = (0..w.body_count())
+        .map(|b| w.position(b).z)
+        .fold(0.0, f64::max);
+    (
+        (2 * touching + wall_touching) as f64 / n,
+        pairs as f64 / n,
+        top,
+    )
+}
+
+/// Writes the settled sphere packing as a LAMMPS data file and input; returns the input path.
+fn write_lammps(count: usize, steps: u64) -> Option<PathBuf> {
+    let w = settled("spheres", ParticleKind::Sphere, count);
+    let dir = cache_dir().join("lammps");
+    std::fs::create_dir_all(&dir).ok()?;
+    let b = box_for(ParticleKind::Sphere);
+    let mut data = String::new();
+    writeln!(data, "LAMMPS data: dem-bench settled spheres\n").ok()?;
+    writeln!(data, "{} atoms\n1 atom types\n", w.body_count()).ok()?;
+    writeln!(
+        data,
+        "0.0 {} xlo xhi\n0.0 {} ylo yhi\n0.0 {} zlo zhi\n",
+        b.x, b.y, b.z
+    )
+    .ok()?;
+    writeln!(data, "Atoms # sphere\n").ok()?;
+    for i in 0..w.body_count() {
+        let p = w.position(i);
+        let d = 2.0 * w.body(i).radius;
+        writeln!(
+            data,
+            "{} 1 {:.17e} 2650 {:.17e} {:.17e} {:.17e}",
+            i + 1,
+            d,
+            p.x,
+            p.y,
+            p.z
+        )
+        .ok()?;
+    }
+    std::fs::write(dir.join("spheres.data"), data).ok()?;
+    let p = params();
+    // LAMMPS hooke damping: F = m_eff γ_n v_n; γ_n = 2ζ √(k_n/m_eff) for the mean pair
+    let m_mean: f64 =
+        (0..w.body_count()).map(|i| w.body(i).mass).sum::<f64>() / w.body_count() as f64;
+    let m_eff = 0.5 * m_mean;
+    let gamma_n = 2.0 * p.damping_ratio * (p.normal_stiffness / m_eff).sqrt();
+    let gamma_t = 0.5 * gamma_n;
+    let pair = format!(
+        "{} {} {:.6} {:.6} {:.6} 1",
+        p.normal_stiffness, p.shear_stiffness, gamma_n, gamma_t, p.friction
+    );
+    let input = format!(
+        "# generated by dem-bench: same packing, same k_n, k_t, mu, dt\n\
+units si\natom_style sphere\nboundary f f f\nnewton off\ncomm_modify vel yes\n\
+read_data spheres.data\n\
+pair_style gran/hooke/history {pair}\npair_coeff * *\n\
+neighbor 0.005 bin\nneigh_modify delay 0 every 1 check yes\n\
+fix 1 all nve/sphere\nfix 2 all gravity 9.81 vector 0 0 -1\n\
+fix w1 all wall/gran hooke/history {pair} zplane 0.0 NULL\n\
+fix w2 all wall/gran hooke/history {pair} xplane 0.0 {bx}\n\
+fix w3 all wall/gran hooke/history {pair} yplane 0.0 {by}\n\
+timestep 1e-5\nthermo 1000\nrun 100\nrun {steps}\n",
+        bx = b.x,
+        by = b.y,
+    );
+    let path = dir.join("in.spheres");
+    std::fs::write(&path, input).ok()?;
+    Some(path)
+}
+
+/// Runs LAMMPS on `procs` MPI ranks; returns the loop time (s) of the last run.
+fn run_lammps(input: &Path, procs: usize) -> Option<f64> {
+    let dir = input.parent()?;
+    let log = format!("log.np{procs}.lammps");
+    let out = if procs == 1 {
+        Command::new("lmp")
+            .current_dir(dir)
+            .args(["-in", "in.spheres", "-log", &log, "-screen", "none"])
+            .output()
+            .ok()?
+    } else {
+        Command::new("mpirun")
+            .current_dir(dir)
+            .args([
+                "--allow-run-as-root",
+                "--oversubscribe",
+                "-np",
+                &procs.to_string(),
+                "lmp",
+                "-in",
+                "in.spheres",
+                "-log",
+                &log,
+                "-screen",
+                "none",
+            ])
+            .output()
+            .ok()?
+    };
+    if !out.status.success() {
+        eprintln!(
+            "LAMMPS (np {procs}) failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        return None;
+    }
+    let text = std::fs::read_to_string(dir.join(&log)).ok()?;
+    let line = text
+        .lines()
+        .filter(|l| l.starts_with("Loop time of"))
+        .last()?;
+    line.split_whitespace().nth(3)?.parse().ok()
+}
+
+fn lammps_available() -> bool {
+    Command::new("lmp")
+        .arg("-h")
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false)
+}
+
+fn print_profile(p: &dem::Profile, split: bool) {
+    let total = p.total();
+    let row = |name: &str, t: f64| {
+        println!(
+            "    {name:<14} {t:>9.3} s  {:>5.1} %",
+            if total > 0.0 { 100.0 * t / total } else { 0.0 }
+        )
+    };
+    row("broad phase", p.broad_phase);
+    if split {
+        row("narrow phase", p.narrow_phase);
+        row("contact law", p.contact_law);
+    } else {
+        row("narrow+law", p.narrow_phase + p.contact_law);
+    }
+    row("force sum", p.force_sum);
+    row("integration", p.integration);
+    println!("    ({} steps, {} Verlet rebuilds)", p.steps, p.rebuilds);
+}
+
+fn main() {
+    let args = parse_args();
+    let t_all = Instant::now();
+    let poly = ParticleKind::Polyhedron {
+        vertices: 14,
+        library: 32,
+    };
+    let mut cases: Vec<(&str, ParticleKind)> =
+        vec![("spheres", ParticleKind::Sphere), ("polyhedra", poly)];
+    if let Some(o) = &args.only {
+        cases.retain(|c| c.0 == o);
+    }
+    let mut table = Vec::new();
+    for &(name, kind) in &cases {
+        let (cpp, ppp, top) = contact_stats(name, kind, args.count);
+        println!(
+            "{name}: {:.2} contacts per particle, {:.2} listed pairs per particle, packing height {:.3} m",
+            cpp, ppp, top
+        );
+        let steps = if name == "polyhedra" {
+            args.steps / 4
+        } else {
+            args.steps
+        };
+        let split = profile_split(name, kind, args.count, steps.min(500));
+        println!(
+            "  stage breakdown, 1 thread, split timing ({} steps):",
+            split.steps
+        );
+        print_profile(&split, true);
+        for threads in [1, 2] {
+            let m = measure(name, kind, args.count, threads, steps);
+            println!(
+                "  {threads} thread(s): {:.3} M particle-steps/s/core ({} steps in {:.2} s)",
+                m.rate_per_core / 1e6,
+                steps,
+                m.wall
+            );
+            print_profile(&m.profile, false);
+            table.push((name, m.threads, m.rate_per_core, cpp));
+        }
+    }
+    let mut lammps_rows = Vec::new();
+    if args.lammps && cases.iter().any(|c| c.0 == "spheres") {
+        if lammps_available() {
+            if let Some(input) = write_lammps(args.count, args.steps) {
+                for procs in [1, 2] {
+                    match run_lammps(&input, procs) {
+                        Some(t) => {
+                            let rate = args.count as f64 * args.steps as f64 / t / procs as f64;
+                            lammps_rows.push((procs, rate));
+                        }
+                        None => println!("LAMMPS np {procs}: no loop time parsed"),
+                    }
+                }
+            }
+        } else {
+            println!("LAMMPS not found");
+        }
+    }
+    println!("\n| case | threads | particle-steps/s/core | contacts/particle | LAMMPS same packing | ratio |");
+    println!("|---|---|---|---|---|---|");
+    for (name, threads, rate, cpp) in &table {
+        let peer = if *name == "spheres" {
+            lammps_rows.iter().find(|r| r.0 == *threads).map(|r| r.1)
+        } else {
+            None
+        };
+        match peer {
+            Some(p) => println!(
+                "| {name} | {threads} | {:.3} M | {cpp:.2} | {:.3} M | {:.2} |",
+                rate / 1e6,
+                p / 1e6,
+                rate / p
+            ),
+            None => println!(
+                "| {name} | {threads} | {:.3} M | {cpp:.2} | {} | – |",
+                rate / 1e6,
+                if *name == "spheres" {
+                    "n/a"
+                } else {
+                    "(no peer)"
+                }
+            ),
+        }
+    }
+    println!(
+        "\ntotal benchmark time {:.1} s",
+        t_all.elapsed().as_secs_f64()
+    );
+}
