@@ -303,10 +303,7 @@ fn run_lammps(input: &Path, procs: usize) -> Option<f64> {
         return None;
     }
     let text = std::fs::read_to_string(dir.join(&log)).ok()?;
-    let line = text
-        .lines()
-        .filter(|l| l.starts_with("Loop time of"))
-        .last()?;
+    let line = text.lines().rfind(|l| l.starts_with("Loop time of"))?;
     line.split_whitespace().nth(3)?.parse().ok()
 }
 
