@@ -32,6 +32,8 @@ variable = "track.u_rail_15"
 "#,
         track = track.display()
     );
+    let (_, mono, _, _) =
+        common::run_text(&monolithic, "track-mono", RunOptions::default()).unwrap();
     for acceleration in [
         "{ method = \"iqn-ils\", reuse = 8 }",
         "{ method = \"aitken\", initial_omega = 0.35 }",
@@ -89,10 +91,6 @@ variable = "track.u_r"
             pad = common::pad().display(),
             lumped = common::lumped().display()
         );
-        let (_, mono, _, _) =
-            common::run_text(&monolithic, "track-mono", RunOptions::default()).unwrap();
-        let (_, mono, _, _) =
-            common::run_text(&monolithic, "track-mono", RunOptions::default()).unwrap();
         let (_, co, summary, _) =
             common::run_text(&cosim, "track-cosim", RunOptions::default()).unwrap();
         assert_eq!(mono.len(), co.len());
