@@ -4,14 +4,24 @@ use fmu_track::{ModelConfig, TrackParams, TrainTrackModel};
 use std::hint::black_box;
 use std::time::Instant;
 
+/// CPU time of this process (user + system) in s from /proc/self/stat (10 ms ticks on Linux);
+/// unlike wall time it does not count time the scheduler gave to other processes.
+fn cpu_time() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let after = &stat[stat.rfind(')')? + 2..];
+    let fields: Vec<&str> = after.split_whitespace().collect();
+    let ticks: f64 = fields.get(11)?.parse::<f64>().ok()? + fields.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
 #[derive(Clone, Copy, PartialEq)]
 enum Reads {
     CouplingOnly,
     Everything,
 }
 
-/// Runs one passage with communication step `h`; returns (wall s, inner steps, simulated s).
-fn run(n_ties: usize, h: f64, reads: Reads) -> (f64, u64, f64) {
+/// Runs one passage with communication step `h`; returns (wall s, CPU s, inner steps, simulated s).
+fn run(n_ties: usize, h: f64, reads: Reads) -> (f64, f64, u64, f64) {
     let cfg = ModelConfig {
         track: TrackParams {
             n_ties,
@@ -24,6 +34,7 @@ fn run(n_ties: usize, h: f64, reads: Reads) -> (f64, u64, f64) {
     let t_end = m.passage_end_time();
     let n = (t_end / h).ceil() as usize;
     let start = Instant::now();
+    let cpu0 = cpu_time().unwrap_or(f64::NAN);
     let mut acc = 0.0;
     for _ in 0..n {
         let t = m.time();
@@ -47,7 +58,9 @@ fn run(n_ties: usize, h: f64, reads: Reads) -> (f64, u64, f64) {
         }
     }
     black_box(acc);
-    (start.elapsed().as_secs_f64(), m.state().steps, m.time())
+    let wall = start.elapsed().as_secs_f64();
+    let cpu = cpu_time().unwrap_or(f64::NAN) - cpu0;
+    (wall, cpu, m.state().steps, m.time())
 }
 
 fn main() {
@@ -95,11 +108,15 @@ fn main() {
     }
     for (name, n_ties, h, reads) in cases {
         // Best of 3 to damp timer noise on a shared machine.
-        let (wall, steps, sim) = (0..3)
+        let (wall, cpu, steps, sim) = (0..3)
             .map(|_| run(n_ties, h, reads))
             .min_by(|a, b| a.0.total_cmp(&b.0))
             .unwrap();
         println!("{:<52} {:>10.3} {:>8}", name, wall, "s");
+        println!(
+            "{:<52} {:>10.2} {:>8}",
+            "  CPU time (10 ms ticks)", cpu, "s"
+        );
         println!(
             "{:<52} {:>10.3} {:>8}",
             "  per inner step",
