@@ -380,17 +380,20 @@ impl Quat {
     };
     /// Rotation by angle `|v|` (rad) about axis `v/|v|` (exponential map).
     pub fn from_scaled_axis(v: Vec3) -> Quat {
-        let angle = v.norm();
-        if angle < 1e-12 {
-            // second-order series, keeps unit norm to machine precision after normalisation
+        let a2 = v.norm_squared();
+        if a2 < 1e-6 {
+            // |v| < 1e-3: Taylor series of cos(|v|/2) and sin(|v|/2)/|v|; the first omitted
+            // terms are below 1e-21 relative
+            let h2 = 0.25 * a2;
+            let s = 0.5 * (1.0 - h2 / 6.0 * (1.0 - h2 / 20.0));
             return Quat {
-                w: 1.0 - angle * angle / 8.0,
-                x: 0.5 * v.x,
-                y: 0.5 * v.y,
-                z: 0.5 * v.z,
-            }
-            .normalized();
+                w: 1.0 - 0.5 * h2 * (1.0 - h2 / 12.0),
+                x: v.x * s,
+                y: v.y * s,
+                z: v.z * s,
+            };
         }
+        let angle = a2.sqrt();
         let h = 0.5 * angle;
         let s = h.sin() / angle;
         Quat {

@@ -1201,7 +1201,8 @@ impl World {
         let dt = self.config.time_step;
         let h = 0.5 * dt;
         let t0 = Instant::now();
-        {
+        // kick, drift, and the largest displacement since the last list build, in one pass
+        let moved = {
             let State {
                 position,
                 orientation,
@@ -1209,6 +1210,8 @@ impl World {
                 angular_velocity,
                 force,
                 torque,
+                verlet_position,
+                verlet_orientation,
                 ..
             } = &mut self.state;
             let props = &self.props;
@@ -1220,42 +1223,32 @@ impl World {
                 .zip(self.scratch.rotation.par_iter_mut())
                 .with_min_len(PAR_MIN_LEN)
                 .enumerate()
-                .for_each(|(b, ((((x, q), v), w), r))| {
+                .map(|(b, ((((x, q), v), w), r))| {
                     let p = &props[b];
                     half_kick(p, r, force[b], torque[b], h, v, w);
                     drift(p, dt, x, q, r, *v, w);
-                });
-        }
+                    let mut d = (*x - verlet_position[b]).norm();
+                    if p.large {
+                        let dq = q.mul(verlet_orientation[b].conjugate());
+                        d += dq.angle() * p.radius;
+                    }
+                    d
+                })
+                .reduce(|| 0.0, nan_max)
+        };
         self.state.time += dt;
         self.state.step += 1;
         let t1 = Instant::now();
         self.profile.integration += (t1 - t0).as_secs_f64();
         // broad phase: rebuild only when some body moved more than skin/2
         let half_skin = 0.5 * self.config.verlet_skin;
-        let moved = {
-            let st = &self.state;
-            let props = &self.props;
-            (0..props.len())
-                .into_par_iter()
-                .with_min_len(PAR_MIN_LEN)
-                .map(|b| {
-                    let p = &props[b];
-                    let mut d = (st.position[b] - st.verlet_position[b]).norm();
-                    if p.large {
-                        let dq = st.orientation[b].mul(st.verlet_orientation[b].conjugate());
-                        d += dq.angle() * p.radius;
-                    }
-                    d
-                })
-                .reduce(|| 0.0, f64::max)
-        };
-        if self.needs_rebuild || moved > half_skin {
+        if self.needs_rebuild || !(moved <= half_skin) {
             self.rebuild();
         }
         self.profile.broad_phase += t1.elapsed().as_secs_f64();
         self.compute_forces(dt)?;
         let t2 = Instant::now();
-        {
+        let vmax2 = {
             let State {
                 velocity,
                 angular_velocity,
@@ -1270,17 +1263,12 @@ impl World {
                 .zip(angular_velocity.par_iter_mut())
                 .with_min_len(PAR_MIN_LEN)
                 .enumerate()
-                .for_each(|(b, (v, w))| {
+                .map(|(b, (v, w))| {
                     half_kick(&props[b], &rotation[b], force[b], torque[b], h, v, w);
-                });
-        }
-        let vmax2 = self
-            .state
-            .velocity
-            .par_iter()
-            .with_min_len(PAR_MIN_LEN)
-            .map(|v| v.norm_squared())
-            .reduce(|| 0.0, f64::max);
+                    v.norm_squared()
+                })
+                .reduce(|| 0.0, nan_max)
+        };
         self.profile.integration += t2.elapsed().as_secs_f64();
         self.profile.steps += 1;
         if !(vmax2 <= self.config.speed_limit * self.config.speed_limit) {
@@ -1419,6 +1407,16 @@ impl World {
             self.state.wall_pairs.len(),
             touching(&self.state.wall_pairs),
         )
+    }
+}
+
+/// `max` that propagates NaN (a NaN anywhere must trip the stability checks).
+#[inline]
+fn nan_max(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() {
+        f64::NAN
+    } else {
+        a.max(b)
     }
 }
 
