@@ -35,6 +35,9 @@ pub fn run(fmu: Option<PathBuf>, steps: u64, python: bool) -> Result<()> {
             .unwrap_or_else(|| PathBuf::from("target/fmu"))
             .join("pad.fmu")
     });
+    let path = path
+        .canonicalize()
+        .with_context(|| format!("no pad FMU at {}", path.display()))?;
     let f = Fmu::load(&path).with_context(|| format!("loading {}", path.display()))?;
     let mut inst = f.instantiate("pad")?;
     inst.setup_experiment(0.0, None)?;
@@ -98,9 +101,67 @@ pub fn run(fmu: Option<PathBuf>, steps: u64, python: bool) -> Result<()> {
         "{:<44} | {:>12.0} | {:>6} | {:>12} | {:>8}",
         "pad: setReal(4) + doStep + getReal(2)", ours, "ns", peer, ratio
     );
+    for (label, coupling, serial) in [
+        (
+            "master loop, explicit Jacobi, serial",
+            "iterative = false",
+            true,
+        ),
+        (
+            "  same, coupling log every 1000 steps",
+            "iterative = false\n[output]\nlog_every = 1000",
+            true,
+        ),
+        (
+            "master loop, explicit Jacobi, rayon",
+            "iterative = false",
+            false,
+        ),
+        (
+            "master loop, iterative + rollback, serial",
+            "iterative = true\n[[coupling.tolerance]]\nvariable = \"*\"\nabsolute = 1e30",
+            true,
+        ),
+    ] {
+        let per_unit_step = master_loop(&path, coupling, serial, steps / 4)?;
+        println!(
+            "{:<44} | {:>12.0} | {:>6} | {:>12} | {:>8}",
+            label, per_unit_step, "ns", "-", "-"
+        );
+    }
     println!(
-        "({} doSteps in Rust; ratio = fmpy / master; F_tie = {:.1} N)",
-        steps, out[0]
+        "(raw row: {steps} doSteps of the importer alone, fmpy's same loop timed with \
+         time.perf_counter; ratio = fmpy / master. Loop rows: two pad units cross-connected \
+         (F_tie -> u_rail, feedthrough = false), no recording, ns per unit per macro step \
+         including exchange and bookkeeping. F_tie = {:.1} N)",
+        out[0]
     );
     Ok(())
+}
+
+/// Wall time per unit per macro step of the full master time loop on two pads.
+fn master_loop(pad: &std::path::Path, coupling: &str, serial: bool, steps: u64) -> Result<f64> {
+    let dir = tempfile::tempdir()?;
+    let h = 1e-4;
+    let text = format!(
+        "[experiment]\nstop = {stop:?}\nstep = {h:?}\n[coupling]\n{coupling}\n\n\
+         [[unit]]\nname = \"a\"\nfmu = \"{pad}\"\nfeedthrough = false\n\
+         [[unit]]\nname = \"b\"\nfmu = \"{pad}\"\nfeedthrough = false\n\
+         [[connection]]\nfrom = \"a.F_tie\"\nto = \"b.u_rail\"\n\
+         [[connection]]\nfrom = \"b.F_tie\"\nto = \"a.u_rail\"\n",
+        stop = steps as f64 * h,
+        pad = pad.display()
+    );
+    let scene_path = dir.path().join("bench.toml");
+    std::fs::write(&scene_path, text)?;
+    let scene = master::scene::Scene::load(&scene_path)?;
+    let system = master::system::System::build(scene)?;
+    let options = master::run::RunOptions {
+        out_dir: Some(dir.path().join("out")),
+        serial,
+        ..Default::default()
+    };
+    let mut m = master::run::Master::new(system, options)?;
+    let summary = m.run()?;
+    Ok(summary.wall.as_nanos() as f64 / (summary.stats.steps as f64 * 2.0))
 }

@@ -166,6 +166,9 @@ pub struct Master {
     fresh: Vec<bool>,
     partial: Vec<bool>,
     latest_values: bool,
+    last_flush: Instant,
+    residuals: Vec<(f64, f64)>,
+    evaluated: Vec<bool>,
     history: Vec<(f64, Vec<f64>)>,
     tear_x: Vec<f64>,
     tear_x_tilde: Vec<f64>,
@@ -224,6 +227,9 @@ impl Master {
             end: vec![0.0; n_links],
             fresh: vec![false; system.signals.len()],
             partial: vec![false; system.signals.len()],
+            last_flush: Instant::now(),
+            residuals: Vec::new(),
+            evaluated: vec![false; system.units.len()],
             latest_values: !system.scene.coupling.iterative
                 && system.scene.coupling.scheme == crate::scene::SchemeKind::GaussSeidel,
             history: Vec::new(),
@@ -384,7 +390,11 @@ impl Master {
             self.step += 1;
             done_here += 1;
             self.record()?;
-            self.flush()?;
+            // Flushed at most every 0.2 s of wall time (and on failure, checkpoint and end).
+            if self.last_flush.elapsed() > Duration::from_millis(200) {
+                self.flush()?;
+                self.last_flush = Instant::now();
+            }
             if let Some(n) = self.options.checkpoint_every {
                 if n > 0 && self.step.is_multiple_of(n) && self.step < self.n_steps {
                     self.write_checkpoint()?;
@@ -425,8 +435,11 @@ impl Master {
 
     fn try_step(&mut self, t: f64, h: f64) -> Result<(), MasterError> {
         let step_no = self.step + 1;
-        let c = self.system.scene.coupling.clone();
-        let rollback = c.iterative || c.max_halvings > 0;
+        let c = &self.system.scene.coupling;
+        let (iterative, min_iterations, predictor_kind) =
+            (c.iterative, c.min_iterations, c.predictor);
+        let rollback = iterative || c.max_halvings > 0;
+        let max_iterations = if iterative { c.max_iterations } else { 1 };
         if rollback {
             for u in &mut self.system.units {
                 let t0 = Instant::now();
@@ -441,14 +454,13 @@ impl Master {
                 u.wall += t0.elapsed();
             }
         }
-        predictor::extrapolate(c.predictor, &self.history, t + h, &mut self.tear_x);
+        predictor::extrapolate(predictor_kind, &self.history, t + h, &mut self.tear_x);
         self.guess.copy_from_slice(&self.start_values);
         for (i, &l) in self.system.tear.iter().enumerate() {
             self.guess[l] = self.tear_x[i];
         }
         self.acceleration.begin_step();
-        let max_iterations = if c.iterative { c.max_iterations } else { 1 };
-        let mut history = String::new();
+        self.residuals.clear();
         let mut omega = f64::NAN;
         let mut last = (0.0, 0.0);
         let mut iterations = 0;
@@ -458,7 +470,7 @@ impl Master {
                 restore_all(&mut self.system, t, step_no)?;
             }
             if let Err(e) = self.sweep(t, h, step_no, k) {
-                return Err(with_history(e, &history, t, h));
+                return Err(with_history(e, &format_residuals(&self.residuals), t, h));
             }
             let sys = &self.system;
             let mut max_abs = 0.0f64;
@@ -479,8 +491,8 @@ impl Master {
                 }
             }
             last = (max_abs, worst.0);
-            let _ = writeln!(history, "  {k:>4}: {max_abs:.6e}  {:.4e}", worst.0);
-            if !c.iterative || (converged && k >= c.min_iterations) {
+            self.residuals.push((max_abs, worst.0));
+            if !iterative || (converged && k >= min_iterations) {
                 break;
             }
             if k == max_iterations {
@@ -498,7 +510,7 @@ impl Master {
                     reason: format!("no convergence in max_iterations = {max_iterations}"),
                     unit,
                     variable,
-                    history,
+                    history: format_residuals(&self.residuals),
                 })));
             }
             for (i, &l) in sys.tear.iter().enumerate() {
@@ -525,16 +537,18 @@ impl Master {
         self.stats.iterations += iterations as u64;
         self.stats.max_iterations = self.stats.max_iterations.max(iterations);
         self.stats.per_step.push(iterations as u32);
-        self.log.line(&format!(
-            "  {:>8} {:>14.6e} {:>10.3e} {:>5} {:>12.4e} {:>10.3e} {:>8.4}",
-            step_no,
-            t + h,
-            h,
-            iterations,
-            last.0,
-            last.1,
-            omega
-        ))?;
+        if step_no.is_multiple_of(self.system.scene.output.log_every as u64) {
+            self.log.line(&format!(
+                "  {:>8} {:>14.6e} {:>10.3e} {:>5} {:>12.4e} {:>10.3e} {:>8.4}",
+                step_no,
+                t + h,
+                h,
+                iterations,
+                last.0,
+                last.1,
+                omega
+            ))?;
+        }
         Ok(())
     }
 
@@ -556,7 +570,8 @@ impl Master {
             u.steps += 1;
             u.wall += t0.elapsed();
         }
-        let mut evaluated = vec![false; sys.units.len()];
+        let evaluated = &mut self.evaluated;
+        evaluated.iter_mut().for_each(|e| *e = false);
         for g in 0..sys.groups.len() {
             for &u in &sys.groups[g] {
                 for &l in &sys.units[u].inputs {
@@ -792,6 +807,15 @@ impl Master {
         ))?;
         Ok(m)
     }
+}
+
+/// One line per iteration: max |r| and the worst measure ratio.
+fn format_residuals(residuals: &[(f64, f64)]) -> String {
+    let mut out = String::new();
+    for (k, (max_abs, ratio)) in residuals.iter().enumerate() {
+        let _ = writeln!(out, "  {:>4}: {max_abs:.6e}  {ratio:.4e}", k + 1);
+    }
+    out
 }
 
 fn first_line(s: &str) -> &str {

@@ -322,6 +322,10 @@ pub struct Output {
     /// Per-macro-step coupling log in the folder.
     #[serde(default = "log_name")]
     pub coupling_log: String,
+    /// Write a coupling-log line every n-th macro step (1: every step; failures, halvings and
+    /// checkpoints are always logged).
+    #[serde(default = "one")]
+    pub log_every: usize,
     /// Recorded variables.
     #[serde(default, rename = "record")]
     pub records: Vec<Record>,
@@ -343,6 +347,7 @@ impl Default for Output {
             dir: out_dir(),
             csv: csv_name(),
             coupling_log: log_name(),
+            log_every: 1,
             records: Vec::new(),
         }
     }
@@ -491,6 +496,9 @@ impl Scene {
                     ),
                 ));
             }
+        }
+        if self.output.log_every == 0 {
+            return Err(self.invalid_key("log_every", "output.log_every must be >= 1"));
         }
         for r in &self.output.records {
             if r.every == 0 {
