@@ -12,7 +12,8 @@
 //! which is negligible for contact-dominated DEM steps (|ω| Δt ≲ 1e-3).
 //!
 //! Local (non-viscous) damping of Cundall: each component of the total force (torque) is reduced
-//! by `α |F_k| sign(v_k)` (`α |τ_k| sign(ω_k)`); α = 0 switches it off.
+//! by `α |F_k| sign(v_k)` (`α |τ_k| sign(ω_k)`); α = 0 switches it off. It acts only on bodies
+//! that touch something, so that free fall during deposition is not slowed down.
 
 use crate::body::{BodyProps, Motion};
 use crate::math::{Mat3, Quat, Vec3};

@@ -344,9 +344,9 @@ fn face_a_overlap(
     b: &ConvexPolyhedron,
     pb: &Pose,
     f: usize,
+    n: Vec3,
 ) -> (f64, Vec3) {
     let face = &a.faces[f];
-    let n = pa.r.mul_vec(face.normal);
     let plane = n.dot(pa.x) + pa.s * face.offset;
     (plane - support_min(b, pb, n), n)
 }
@@ -358,9 +358,9 @@ fn face_b_overlap(
     b: &ConvexPolyhedron,
     pb: &Pose,
     g: usize,
+    nb: Vec3,
 ) -> (f64, Vec3) {
     let face = &b.faces[g];
-    let nb = pb.r.mul_vec(face.normal);
     let plane = nb.dot(pb.x) + pb.s * face.offset;
     // axis from A to B is −nb; overlap = plane_B − min_{a} nb·a
     (plane - support_min(a, pa, nb), -nb)
@@ -372,19 +372,19 @@ fn face_b_overlap(
 fn edge_pair_overlap(
     a: &ConvexPolyhedron,
     pa: &Pose,
-    ra_faces: &[Vec3],
+    ra_faces: &mut FaceNormals,
     b: &ConvexPolyhedron,
     pb: &Pose,
-    rb_faces: &[Vec3],
+    rb_faces: &mut FaceNormals,
     ea: usize,
     eb: usize,
 ) -> Option<(f64, Vec3)> {
     let e1 = &a.edges[ea];
     let e2 = &b.edges[eb];
-    let an1 = ra_faces[e1.face_left as usize];
-    let an2 = ra_faces[e1.face_right as usize];
-    let c = -rb_faces[e2.face_left as usize];
-    let d = -rb_faces[e2.face_right as usize];
+    let an1 = ra_faces.get(e1.face_left as usize);
+    let an2 = ra_faces.get(e1.face_right as usize);
+    let c = -rb_faces.get(e2.face_left as usize);
+    let d = -rb_faces.get(e2.face_right as usize);
     let bxa = an2.cross(an1);
     let dxc = d.cross(c);
     let cba = c.dot(bxa);
@@ -421,10 +421,32 @@ pub struct PlaneCache {
     pub touching: bool,
 }
 
-/// Rotated face normals of a polyhedron, in a stack buffer.
-fn world_face_normals(poly: &ConvexPolyhedron, pose: &Pose, out: &mut [Vec3; 2 * MAX_VERTICES]) {
-    for (k, f) in poly.faces.iter().enumerate() {
-        out[k] = pose.r.mul_vec(f.normal);
+/// World-frame face normals of a polyhedron, rotated on first use (stack buffer, no zeroing).
+struct FaceNormals<'a> {
+    poly: &'a ConvexPolyhedron,
+    r: Mat3,
+    n: [std::mem::MaybeUninit<Vec3>; 2 * MAX_VERTICES],
+    have: Bits,
+}
+
+impl<'a> FaceNormals<'a> {
+    #[inline]
+    fn new(poly: &'a ConvexPolyhedron, pose: &Pose) -> Self {
+        FaceNormals {
+            poly,
+            r: pose.r,
+            n: [std::mem::MaybeUninit::uninit(); 2 * MAX_VERTICES],
+            have: Bits::default(),
+        }
+    }
+    #[inline]
+    fn get(&mut self, f: usize) -> Vec3 {
+        if !self.have.get(f) {
+            self.n[f].write(self.r.mul_vec(self.poly.faces[f].normal));
+            self.have.set(f);
+        }
+        // SAFETY: entry f was written above or on an earlier call (its bit is set).
+        unsafe { self.n[f].assume_init() }
     }
 }
 
@@ -445,15 +467,13 @@ pub fn polyhedron_polyhedron(
             return None;
         }
     }
-    let mut fa = [Vec3::ZERO; 2 * MAX_VERTICES];
-    let mut fb = [Vec3::ZERO; 2 * MAX_VERTICES];
-    world_face_normals(a, pa, &mut fa);
-    world_face_normals(b, pb, &mut fb);
+    let mut fa = FaceNormals::new(a, pa);
+    let mut fb = FaceNormals::new(b, pb);
     let mut best = Best::new();
     if have_axis && cache.touching {
-        local_search(a, pa, &fa, b, pb, &fb, cache.normal, &mut best);
+        local_search(a, pa, &mut fa, b, pb, &mut fb, cache.normal, &mut best);
     } else {
-        full_search(a, pa, &fa, b, pb, &fb, &mut best);
+        full_search(a, pa, &mut fa, b, pb, &mut fb, &mut best);
     }
     if best.feature == Feature::None {
         // no valid axis (should not happen for closed convex shapes): keep the centre line
@@ -470,7 +490,7 @@ pub fn polyhedron_polyhedron(
     }
     cache.touching = true;
     let n = best.normal;
-    let (point, patch) = contact_point(a, pa, &fa, b, pb, &fb, &best);
+    let (point, patch) = contact_point(a, pa, b, pb, &best);
     let s_a = support_max(a, pa, n);
     let mid = s_a - 0.5 * best.overlap;
     Some(ContactGeometry {
@@ -485,23 +505,25 @@ pub fn polyhedron_polyhedron(
 fn full_search(
     a: &ConvexPolyhedron,
     pa: &Pose,
-    fa: &[Vec3],
+    fa: &mut FaceNormals,
     b: &ConvexPolyhedron,
     pb: &Pose,
-    fb: &[Vec3],
+    fb: &mut FaceNormals,
     best: &mut Best,
 ) {
     for f in 0..a.faces.len() {
-        let (d, n) = face_a_overlap(a, pa, b, pb, f);
+        let n = fa.get(f);
+        let (d, n) = face_a_overlap(a, pa, b, pb, f, n);
         best.offer(d, n, Feature::FaceA(f as u16));
     }
     for g in 0..b.faces.len() {
-        let (d, n) = face_b_overlap(a, pa, b, pb, g);
+        let n = fb.get(g);
+        let (d, n) = face_b_overlap(a, pa, b, pb, g, n);
         best.offer(d, n, Feature::FaceB(g as u16));
     }
     for ea in 0..a.edges.len() {
         for eb in 0..b.edges.len() {
-            if let Some((d, n)) = edge_pair_overlap(a, pa, fa, b, pb, fb, ea, eb) {
+            if let Some((d, n)) = edge_pair_overlap(a, pa, &mut *fa, b, pb, &mut *fb, ea, eb) {
                 best.offer(d, n, Feature::Edges(ea as u16, eb as u16));
             }
         }
@@ -512,10 +534,10 @@ fn full_search(
 fn local_search(
     a: &ConvexPolyhedron,
     pa: &Pose,
-    fa: &[Vec3],
+    fa: &mut FaceNormals,
     b: &ConvexPolyhedron,
     pb: &Pose,
-    fb: &[Vec3],
+    fb: &mut FaceNormals,
     n0: Vec3,
     best: &mut Best,
 ) {
@@ -548,8 +570,9 @@ fn local_search(
                 let f = f as usize;
                 if !faces_a.get(f) {
                     faces_a.set(f);
-                    if fa[f].dot(n0) > 0.0 {
-                        let (d, n) = face_a_overlap(a, pa, b, pb, f);
+                    if a.faces[f].normal.dot(na) > 0.0 {
+                        let n = fa.get(f);
+                        let (d, n) = face_a_overlap(a, pa, b, pb, f, n);
                         best.offer(d, n, Feature::FaceA(f as u16));
                     }
                 }
@@ -573,8 +596,9 @@ fn local_search(
                 let g = g as usize;
                 if !faces_b.get(g) {
                     faces_b.set(g);
-                    if fb[g].dot(n0) < 0.0 {
-                        let (d, n) = face_b_overlap(a, pa, b, pb, g);
+                    if b.faces[g].normal.dot(nb) < 0.0 {
+                        let n = fb.get(g);
+                        let (d, n) = face_b_overlap(a, pa, b, pb, g, n);
                         best.offer(d, n, Feature::FaceB(g as u16));
                     }
                 }
@@ -635,13 +659,13 @@ fn face_contact_point(
     nref: Vec3,
     inc: &ConvexPolyhedron,
     pi: &Pose,
-    fi: &[Vec3],
 ) -> (Vec3, Mat3) {
-    // incident face: most anti-parallel to nref
+    // incident face: most anti-parallel to nref (compared in the incident body's frame)
+    let nl = pi.r.tr_mul_vec(nref);
     let mut g_best = 0;
     let mut dmin = f64::INFINITY;
-    for (g, n) in fi.iter().enumerate().take(inc.faces.len()) {
-        let d = n.dot(nref);
+    for (g, face) in inc.faces.iter().enumerate() {
+        let d = face.normal.dot(nl);
         if d < dmin {
             dmin = d;
             g_best = g;
@@ -731,15 +755,13 @@ fn segment_midpoint(p0: Vec3, p1: Vec3, q0: Vec3, q1: Vec3) -> Vec3 {
 fn contact_point(
     a: &ConvexPolyhedron,
     pa: &Pose,
-    fa: &[Vec3],
     b: &ConvexPolyhedron,
     pb: &Pose,
-    fb: &[Vec3],
     best: &Best,
 ) -> (Vec3, Mat3) {
     let face = |feature: Feature, n: Vec3| match feature {
-        Feature::FaceA(f) => Some(face_contact_point(a, pa, f as usize, n, b, pb, fb)),
-        Feature::FaceB(g) => Some(face_contact_point(b, pb, g as usize, -n, a, pa, fa)),
+        Feature::FaceA(f) => Some(face_contact_point(a, pa, f as usize, n, b, pb)),
+        Feature::FaceB(g) => Some(face_contact_point(b, pb, g as usize, -n, a, pa)),
         _ => None,
     };
     match best.feature {

@@ -227,7 +227,8 @@ pub struct SettleReport {
     pub settled: bool,
 }
 
-/// Steps with local damping until the mean kinetic energy is below the threshold.
+/// Steps with local damping (on bodies in contact) until the mean kinetic energy is below the
+/// threshold or `max_time` has passed.
 pub fn settle(world: &mut World, spec: &SettleSpec) -> Result<SettleReport, DemError> {
     let old = world.config().local_damping;
     world.set_local_damping(spec.local_damping)?;

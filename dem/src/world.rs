@@ -699,6 +699,20 @@ impl World {
         Ok(())
     }
 
+    /// Sets the safety factor on the critical time step (0, 1]; e.g. larger while depositing
+    /// with local damping.
+    pub fn set_time_step_safety(&mut self, safety: f64) -> Result<(), DemError> {
+        if !(safety > 0.0 && safety <= 1.0) {
+            return Err(DemError::InvalidParameter {
+                name: "time_step_safety",
+                value: safety,
+                reason: "must be in (0, 1]",
+            });
+        }
+        self.config.time_step_safety = safety;
+        Ok(())
+    }
+
     /// Sets gravity (m/s²).
     pub fn set_gravity(&mut self, g: Vec3) {
         self.config.gravity = g;
@@ -1154,7 +1168,14 @@ impl World {
                         f += l.force;
                         t += rotation[b].mul_vec(l.point).cross(l.force);
                     }
-                    if alpha > 0.0 {
+                    // only bodies in contact: free flight must not be slowed down
+                    let touching = first_start[b] != first_start[b + 1]
+                        || second_start[b] != second_start[b + 1]
+                        || wall_start[b] != wall_start[b + 1];
+                    if alpha > 0.0
+                        && touching
+                        && (cf.norm_squared() > 0.0 || ct.norm_squared() > 0.0)
+                    {
                         f = local_damping(f, velocity[b], alpha);
                         t = local_damping(t, angular_velocity[b], alpha);
                     }

@@ -110,24 +110,41 @@ fn settled(name: &str, kind: ParticleKind, count: usize) -> World {
     let t0 = Instant::now();
     // deposition: larger step (within the stable limit), local damping
     let (crit, _) = w.critical_time_step();
-    let dt_settle = (0.45 * crit).min(4e-5);
+    // deposition only: 0.8 of the (conservative) critical step, local damping on contacts
+    w.set_time_step_safety(0.8).expect("safety");
+    let dt_settle = (0.8 * crit).min(4e-5);
     w.set_time_step(dt_settle).expect("settle step");
-    let report = settle(
-        &mut w,
-        &SettleSpec {
-            kinetic_energy_per_body: 1e-6,
-            max_time: 1.5,
-            check_every: 500,
-            local_damping: 0.7,
-        },
-    )
-    .expect("settle");
+    let mut report;
+    loop {
+        report = settle(
+            &mut w,
+            &SettleSpec {
+                kinetic_energy_per_body: 1e-6,
+                max_time: 0.05,
+                check_every: 250,
+                local_damping: 0.7,
+            },
+        )
+        .expect("settle");
+        let (_, touching, _, wall_touching) = w.contact_counts();
+        println!(
+            "  t = {:.3} s: KE {:.3e} J, {:.2} contacts/particle ({:.0} s wall)",
+            w.time(),
+            report.kinetic_energy,
+            (2 * touching + wall_touching) as f64 / w.body_count() as f64,
+            t0.elapsed().as_secs_f64()
+        );
+        if report.settled || w.time() > 1.5 {
+            break;
+        }
+    }
+    w.set_time_step_safety(0.5).expect("safety");
     w.set_time_step(1e-5).expect("benchmark step");
     println!(
         "{name}: settled={} after {:.3} s simulated ({} steps at {:.1e} s) in {:.1} s wall; KE {:.3e} J",
         report.settled,
-        report.time,
-        report.steps,
+        w.time(),
+        (w.time() / dt_settle).round(),
         dt_settle,
         t0.elapsed().as_secs_f64(),
         report.kinetic_energy
