@@ -401,3 +401,47 @@ fn first_order_hold_of_the_seat_force_matches_the_ramp_applied_in_small_steps() 
         "zero-order hold of F = 0 leaves the tie at rest"
     );
 }
+
+#[test]
+fn track_unit_refuses_an_out_of_range_coupled_tie_and_an_unknown_train() {
+    let fmu = Unpacked::open("track");
+    let inst = Instance::new(&fmu);
+    let vr = [fmu.vr("coupled_tie")];
+    unsafe {
+        assert_eq!(
+            (inst.f().fmi2SetInteger)(inst.c, vr.as_ptr(), 1, [40].as_ptr()),
+            0
+        );
+        assert_eq!(
+            (inst.f().fmi2SetupExperiment)(inst.c, 0, 0.0, 0.0, 0, 0.0),
+            0
+        );
+        assert_eq!((inst.f().fmi2EnterInitializationMode)(inst.c), 0);
+        assert_eq!(
+            Status::from_raw((inst.f().fmi2ExitInitializationMode)(inst.c)),
+            Status::Error
+        );
+    }
+    let msg = inst.messages();
+    assert!(msg.contains("coupled_tie") && msg.contains("40"), "{msg}");
+    let other = Instance::new(&fmu);
+    let train = [fmu.vr("train")];
+    let name = CString::new("maglev").unwrap();
+    unsafe {
+        assert_eq!(
+            (other.f().fmi2SetString)(other.c, train.as_ptr(), 1, [name.as_ptr()].as_ptr()),
+            0
+        );
+        assert_eq!(
+            (other.f().fmi2SetupExperiment)(other.c, 0, 0.0, 0.0, 0, 0.0),
+            0
+        );
+        assert_eq!((other.f().fmi2EnterInitializationMode)(other.c), 0);
+        assert_eq!(
+            Status::from_raw((other.f().fmi2ExitInitializationMode)(other.c)),
+            Status::Error
+        );
+    }
+    let msg = other.messages();
+    assert!(msg.contains("maglev"), "{msg}");
+}

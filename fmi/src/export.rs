@@ -1120,7 +1120,8 @@ pub unsafe fn fmi2DoStep<M: CoSimModel>(
             }
             let mut log = Log::default();
             let slopes = std::mem::take(&mut inst.slopes);
-            let result = inst.model.do_step(inst.time, h, &slopes, &mut log);
+            // The model steps from the caller's communication point (equal to the unit's time within round-off).
+            let result = inst.model.do_step(t, h, &slopes, &mut log);
             inst.slopes = slopes;
             result.map_err(|e| ModelError {
                 message: format!(
