@@ -240,9 +240,24 @@ impl Fmu {
         self.by_name.get(name).map(|&i| &self.variables[i])
     }
 
-    /// The variable names closest to `name` (edit distance), best first.
+    /// The variable name closest to `name` (edit distance).
     pub fn suggest(&self, name: &str) -> Option<&str> {
         closest(name, self.variables.iter().map(|v| v.name.as_str()))
+    }
+
+    /// The closest name among variables of this causality, else among all.
+    pub fn suggest_with(&self, name: &str, causality: Option<Causality>) -> Option<&str> {
+        causality
+            .and_then(|c| {
+                closest(
+                    name,
+                    self.variables
+                        .iter()
+                        .filter(|v| v.causality == c)
+                        .map(|v| v.name.as_str()),
+                )
+            })
+            .or_else(|| self.suggest(name))
     }
 
     /// Instantiates a co-simulation instance with a logger that collects the FMU's messages.
@@ -297,13 +312,18 @@ impl Fmu {
     }
 }
 
-/// The closest candidate by Levenshtein distance, if any is reasonably close.
+/// The closest candidate by Levenshtein distance (case-insensitive first, then exact), if any
+/// is reasonably close.
 pub fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Option<&'a str> {
+    let lower = name.to_lowercase();
     candidates
-        .map(|c| (strsim::levenshtein(name, c), c))
-        .filter(|(d, c)| *d <= (c.len().max(name.len()) / 2).max(2))
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, c)| c)
+        .map(|c| {
+            let d = strsim::levenshtein(name, c);
+            (d, strsim::levenshtein(&lower, &c.to_lowercase()), c)
+        })
+        .filter(|(d, _, c)| *d <= (c.len().max(name.len()) / 2).max(2))
+        .min_by_key(|(d, dl, _)| (*dl, *d))
+        .map(|(_, _, c)| c)
 }
 
 fn variable_info(v: &ScalarVariable, index: usize) -> Result<VariableInfo, String> {

@@ -192,8 +192,13 @@ impl System {
             };
             let fmu = &unit_fmus[unit];
             let Some(var) = fmu.variable(var_name) else {
+                let expected = match what {
+                    "connection from" => Some(Causality::Output),
+                    "connection to" => Some(Causality::Input),
+                    _ => None,
+                };
                 let hint = fmu
-                    .suggest(var_name)
+                    .suggest_with(var_name, expected)
                     .map(|c| format!("; did you mean '{unit_name}.{c}'?"))
                     .unwrap_or_default();
                 return Err(scene

@@ -260,16 +260,9 @@ pub fn mass_variant(name: &str, edit: impl Fn(&str) -> String) -> PathBuf {
     out
 }
 
-/// track.fmu from the FMU folder, built with `cargo xtask fmu --only track` if missing; `None`
-/// when it cannot be built yet (e.g. no model-descriptions/track).
+/// track.fmu from the FMU folder, if `cargo xtask fmu` has built it (it can once
+/// model-descriptions/track/modelDescription.xml exists); `None` otherwise.
 pub fn track() -> Option<PathBuf> {
     let path = fmu_dir().join("track.fmu");
-    if !path.is_file() {
-        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-        let _ = Command::new(cargo)
-            .args(["xtask", "fmu", "--only", "track"])
-            .current_dir(workspace())
-            .output();
-    }
     path.is_file().then_some(path)
 }

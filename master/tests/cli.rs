@@ -1,0 +1,149 @@
+//! The `master` binary: run, check, resume, and the scenes shipped in scenes/.
+
+mod common;
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn master() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_master"));
+    c.env("RUST_BACKTRACE", "0");
+    c
+}
+
+fn scene_file(name: &str, text: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("cli")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("scene.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn run_writes_csv_log_and_a_summary() {
+    let c = "iterative = true\nhold = \"first\"\nacceleration = { method = \"aitken\" }\n[[coupling.tolerance]]\nvariable = \"*\"\nabsolute = 100.0";
+    let scene = scene_file("run", &common::oscillator_scene(1e-4, 0.005, c, ""));
+    let out_dir = scene.parent().unwrap().join("results");
+    let o = master()
+        .arg("run")
+        .arg(&scene)
+        .arg("--out")
+        .arg(&out_dir)
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    for needle in [
+        "Loop time of",
+        "Iterations: total",
+        "Unit timings breakdown",
+        "rail",
+        "support",
+        "tear variables: [\"rail.F\", \"support.F_seat\"]",
+    ] {
+        assert!(stdout.contains(needle), "missing {needle:?} in\n{stdout}");
+    }
+    let (headers, rows) = master::output::read_csv(&out_dir.join("results.csv")).unwrap();
+    assert_eq!(headers, ["time", "rail.x", "support.u_tie", "pad.F_tie"]);
+    assert_eq!(rows.len(), 51);
+    let log = std::fs::read_to_string(out_dir.join("coupling.log")).unwrap();
+    assert_eq!(log.lines().filter(|l| !l.starts_with('#')).count(), 50);
+}
+
+#[test]
+fn check_validates_without_running_and_bad_scenes_fail_with_the_message() {
+    let scene = scene_file("check", &common::oscillator_scene(1e-4, 0.005, "", ""));
+    let o = master().arg("check").arg(&scene).output().unwrap();
+    assert!(o.status.success());
+    assert!(String::from_utf8_lossy(&o.stdout).contains("scene.toml: OK"));
+    assert!(
+        !scene.parent().unwrap().join("out").exists(),
+        "check must not write results"
+    );
+    let bad = scene_file(
+        "check-bad",
+        &common::oscillator_scene(1e-4, 0.005, "", "").replace("rail.v\"", "rail.V\""),
+    );
+    let o = master().arg("check").arg(&bad).output().unwrap();
+    assert!(!o.status.success());
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("unit 'rail'")
+            && stderr.contains("has no variable 'V'; did you mean 'rail.v'?"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn resume_after_a_kill_reproduces_the_uninterrupted_run() {
+    let c = "iterative = true\nhold = \"first\"\nacceleration = { method = \"iqn-ils\" }\n[[coupling.tolerance]]\nvariable = \"*\"\nabsolute = 100.0";
+    let text = common::oscillator_scene(1e-4, 0.004, c, "");
+    let full = scene_file("full", &text);
+    assert!(master()
+        .args(["run", "--quiet"])
+        .arg(&full)
+        .status()
+        .unwrap()
+        .success());
+    let part = scene_file("part", &text);
+    let st = master()
+        .args([
+            "run",
+            "--quiet",
+            "--checkpoint-every",
+            "7",
+            "--stop-after",
+            "16",
+        ])
+        .arg(&part)
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let ckpt = part.parent().unwrap().join("out/checkpoint");
+    assert!(ckpt.join("master.bin").is_file() && ckpt.join("rail.state").is_file());
+    let o = master()
+        .args(["resume", "--quiet"])
+        .arg(&ckpt)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let a = std::fs::read(full.parent().unwrap().join("out/results.csv")).unwrap();
+    let b = std::fs::read(part.parent().unwrap().join("out/results.csv")).unwrap();
+    assert_eq!(a, b);
+}
+
+#[test]
+fn shipped_scenes_parse_and_check_when_their_fmus_exist() {
+    let dir = common::workspace().join("scenes");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            master::scene::Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+            n += 1;
+            if common::track().is_some() {
+                let o = master()
+                    .arg("check")
+                    .arg(&path)
+                    .env("TRACK_COSIM_FMU_DIR", common::fmu_dir())
+                    .output()
+                    .unwrap();
+                assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+            } else {
+                eprintln!(
+                    "{}: parsed; `master check` not run (no track.fmu yet)",
+                    path.display()
+                );
+            }
+        }
+    }
+    assert!(n >= 2);
+}
