@@ -219,7 +219,7 @@ impl Master {
         };
         let n_links = system.links.len();
         let n_tear = system.tear.len();
-        let parallel = system.scene.coupling.parallel && !options.serial;
+        let parallel = system.scene.coupling.parallel.unwrap_or(false) && !options.serial;
         Master {
             acceleration: acceleration::from_config(&system.scene.coupling.acceleration),
             start_values: vec![0.0; n_links],
@@ -270,7 +270,7 @@ impl Master {
             format!("# master coupling log: scene {}", sys.scene.path.display()),
             format!(
                 "# scheme {:?} iterative={} acceleration={} hold={:?} predictor={:?} min_iterations={} max_iterations={} parallel={}",
-                c.scheme, c.iterative, self.acceleration.name(), c.hold, c.predictor, c.min_iterations, c.max_iterations, self.parallel
+                c.scheme, c.iterative, self.acceleration.name(), c.hold, c.predictor, c.min_iterations, c.max_iterations, match c.parallel { Some(p) => p.to_string(), None => "auto".into() }
             ),
             format!("# sweep order {:?}, direct feedthrough (in order) {:?}", sys.sweep_order(), ft),
             format!("# tear variables {tear:?}"),
@@ -389,6 +389,12 @@ impl Master {
             self.advance(t, t_next - t, 0)?;
             self.step += 1;
             done_here += 1;
+            if self.step == 10
+                && self.system.scene.coupling.parallel.is_none()
+                && !self.options.serial
+            {
+                self.decide_parallel()?;
+            }
             self.record()?;
             // Flushed at most every 0.2 s of wall time (and on failure, checkpoint and end).
             if self.last_flush.elapsed() > Duration::from_millis(200) {
@@ -410,6 +416,30 @@ impl Master {
             }
         }
         Ok(())
+    }
+
+    /// Automatic choice of concurrent sweeps: on when at least two stepped units of one Jacobi
+    /// group take more than 20 µs per doStep.
+    fn decide_parallel(&mut self) -> Result<(), MasterError> {
+        let sys = &self.system;
+        let slow = sys
+            .groups
+            .iter()
+            .flatten()
+            .filter(|&&u| {
+                let unit = &sys.units[u];
+                unit.wall.as_nanos() as f64 / unit.steps.max(1) as f64 > 20_000.0
+            })
+            .count();
+        self.parallel = slow >= 2 && sys.groups.iter().any(|g| g.len() > 1);
+        self.log.line(&format!(
+            "# parallel = auto: {} ({slow} stepped units above 20 us per doStep)",
+            if self.parallel {
+                "concurrent sweeps"
+            } else {
+                "serial sweeps"
+            }
+        ))
     }
 
     /// One macro step, halved and retried on a coupling failure when the scene allows it.

@@ -178,12 +178,15 @@ pub struct Coupling {
     /// Iterate each macro step to convergence (strong coupling, needs FMU state get/set).
     #[serde(default)]
     pub iterative: bool,
-    /// Unit order for Gauss–Seidel (default: scene order of the stepped units).
+    /// Unit order of the sweeps (default: from the dependency graph — repeatedly the unit with
+    /// the fewest inputs fed by units not yet placed, scene order on ties).
     #[serde(default)]
     pub order: Option<Vec<Spanned<String>>>,
-    /// Step the units of a Jacobi sweep concurrently (results are bit-identical to serial).
-    #[serde(default = "yes")]
-    pub parallel: bool,
+    /// Step the units of a Jacobi sweep concurrently (rayon; results are bit-identical to
+    /// serial). Absent: decided after 10 macro steps, concurrent when at least two stepped
+    /// units take more than 20 µs per doStep (thread hand-off costs a few µs).
+    #[serde(default)]
+    pub parallel: Option<bool>,
     /// Input hold.
     #[serde(default)]
     pub hold: Hold,
@@ -208,9 +211,6 @@ pub struct Coupling {
     pub max_halvings: u32,
 }
 
-fn yes() -> bool {
-    true
-}
 fn one() -> usize {
     1
 }
@@ -224,7 +224,7 @@ impl Default for Coupling {
             scheme: SchemeKind::Jacobi,
             iterative: false,
             order: None,
-            parallel: true,
+            parallel: None,
             hold: Hold::Zero,
             predictor: Predictor::Previous,
             min_iterations: 1,

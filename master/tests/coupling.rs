@@ -100,7 +100,8 @@ fn gauss_seidel_explicit_and_iterative_run_and_agree_with_exact_solution() {
 }
 
 fn csv_bytes(parallel: bool, name: &str, c: &str) -> Vec<u8> {
-    let text = common::oscillator_scene(1e-4, 0.005, c, "");
+    let c = format!("parallel = {parallel}\n{c}");
+    let text = common::oscillator_scene(1e-4, 0.005, &c, "");
     let opts = RunOptions {
         serial: !parallel,
         ..Default::default()
