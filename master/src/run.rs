@@ -569,14 +569,18 @@ impl Master {
         self.stats.per_step.push(iterations as u32);
         if step_no.is_multiple_of(self.system.scene.output.log_every as u64) {
             self.log.line(&format!(
-                "  {:>8} {:>14.6e} {:>10.3e} {:>5} {:>12.4e} {:>10.3e} {:>8.4}",
+                "  {:>8} {:>14.6e} {:>10.3e} {:>5} {:>12.4e} {:>10.3e} {:>8}",
                 step_no,
                 t + h,
                 h,
                 iterations,
                 last.0,
                 last.1,
-                omega
+                if omega.is_nan() {
+                    "-".to_string()
+                } else {
+                    format!("{omega:.4}")
+                }
             ))?;
         }
         Ok(())
