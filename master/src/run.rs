@@ -446,9 +446,7 @@ impl Master {
     fn advance(&mut self, t: f64, h: f64, depth: u32) -> Result<(), MasterError> {
         match self.try_step(t, h) {
             Ok(()) => Ok(()),
-            Err(e @ MasterError::Coupling(_))
-                if depth < self.system.scene.coupling.max_halvings =>
-            {
+            Err(e) if retryable(&e) && depth < self.system.scene.coupling.max_halvings => {
                 let _ = self.log.line(&format!(
                     "# step {} at t = {t:e}: {}; halving h = {h:e}",
                     self.step + 1,
@@ -840,6 +838,21 @@ impl Master {
             m.step
         ))?;
         Ok(m)
+    }
+}
+
+/// Failures that a smaller step may cure: no convergence, a non-finite value, `fmi2Discard`.
+fn retryable(e: &MasterError) -> bool {
+    match e {
+        MasterError::Coupling(_) => true,
+        MasterError::Step { source, .. } => matches!(
+            **source,
+            FmuError::Call {
+                status: fmi::types::Status::Discard,
+                ..
+            }
+        ),
+        _ => false,
     }
 }
 

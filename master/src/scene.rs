@@ -205,7 +205,7 @@ pub struct Coupling {
     /// Convergence measures on the tear variables.
     #[serde(default, rename = "tolerance")]
     pub tolerances: Vec<Tolerance>,
-    /// On failure to converge (or a non-finite value), halve the macro step and retry, at most
+    /// On failure to converge, a non-finite value or `fmi2Discard`, halve the macro step and retry, at most
     /// this many times in a row (0: stop at once).
     #[serde(default)]
     pub max_halvings: u32,
