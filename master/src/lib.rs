@@ -4,7 +4,7 @@
 //! ([`convergence`]) and relaxation / acceleration ([`acceleration`]: constant, Aitken, IQN-ILS).
 //!
 //! ```no_run
-//! let scene = master::scene::Scene::load(std::path::Path::new("scenes/rail-pad-lumped.toml"))?;
+//! let scene = master::scene::Scene::load(std::path::Path::new("scenes/track-pad-lumped.toml"))?;
 //! let system = master::system::System::build(scene)?;
 //! let mut run = master::run::Master::new(system, Default::default())?;
 //! let summary = run.run()?;
