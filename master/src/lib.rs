@@ -12,6 +12,8 @@
 //! # Ok::<(), master::error::MasterError>(())
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod acceleration;
 pub mod convergence;
 pub mod error;

@@ -193,6 +193,7 @@ impl Master {
             .clone()
             .unwrap_or_else(|| system.scene.dir().join(&system.scene.output.dir));
         std::fs::create_dir_all(&out_dir).map_err(|e| MasterError::io(&out_dir, e))?;
+        let out_dir = out_dir.canonicalize().unwrap_or(out_dir);
         let csv = OutFile::create(&out_dir.join(&system.scene.output.csv))?;
         let log = OutFile::create(&out_dir.join(&system.scene.output.coupling_log))?;
         let mut m = Master::assemble(system, options, out_dir, csv, log);
@@ -364,6 +365,17 @@ impl Master {
         let flushed = self.flush();
         result?;
         flushed?;
+        if self.step >= self.n_steps {
+            let t = self.time_of(self.step);
+            for u in &mut self.system.units {
+                u.instance.terminate().map_err(|source| MasterError::Step {
+                    time: t,
+                    step: self.step,
+                    iteration: 0,
+                    source: Box::new(source),
+                })?;
+            }
+        }
         let sys = &self.system;
         Ok(Summary {
             stats: self.stats.clone(),
