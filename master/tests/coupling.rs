@@ -310,3 +310,68 @@ fn resume_from_a_checkpoint_gives_the_same_results_as_an_uninterrupted_run() {
     );
     assert_eq!(resumed.stats.iterations, full.stats.iterations);
 }
+
+#[test]
+fn predictors_reduce_iterations_and_gauss_seidel_order_comes_from_the_scene() {
+    let mut means = Vec::new();
+    for p in ["previous", "linear", "quadratic"] {
+        let c = format!("iterative = true\nhold = \"first\"\npredictor = \"{p}\"\nacceleration = {{ method = \"constant\", omega = 0.35 }}\nmax_iterations = 100\n{PAPER}");
+        let (h, rows, s, _) = common::run_text(
+            &common::oscillator_scene(1e-4, 0.02, &c, ""),
+            &format!("pred-{p}"),
+            RunOptions::default(),
+        )
+        .unwrap();
+        eprintln!(
+            "predictor {p}: mean iterations {:.3}, error {:.3e}",
+            s.mean_iterations(),
+            common::max_error(&h, &rows)
+        );
+        means.push(s.mean_iterations());
+    }
+    assert!(means[1] < means[0] && means[2] < means[0], "{means:?}");
+    let c = "scheme = \"gauss-seidel\"\norder = [\"support\", \"rail\"]";
+    let (_, _, _, dir) = common::run_text(
+        &common::oscillator_scene(1e-4, 0.001, c, ""),
+        "gs-order",
+        RunOptions::default(),
+    )
+    .unwrap();
+    let log = std::fs::read_to_string(dir.join("out/coupling.log")).unwrap();
+    assert!(
+        log.contains("# sweep order [\"support\", \"rail\"]"),
+        "{log}"
+    );
+    let c = "scheme = \"gauss-seidel\"\norder = [\"support\"]";
+    let err = common::run_text(
+        &common::oscillator_scene(1e-4, 0.001, c, ""),
+        "gs-order-bad",
+        RunOptions::default(),
+    )
+    .expect_err("must fail");
+    assert!(
+        err.to_string()
+            .contains("coupling.order misses the stepped unit 'rail'"),
+        "{err}"
+    );
+}
+
+#[test]
+fn decimated_variables_are_recorded_only_on_their_steps() {
+    let extra = "[[output.record]]\nvariable = \"support.a_tie\"\nevery = 5\n[[output.record]]\nvariable = \"support.u_ballast\"\nevery = 2";
+    let (h, rows, _, _) = common::run_text(
+        &common::oscillator_scene(1e-4, 0.002, "", extra),
+        "decimated",
+        RunOptions::default(),
+    )
+    .unwrap();
+    let a = h.iter().position(|c| c == "support.a_tie").unwrap();
+    let b = h.iter().position(|c| c == "support.u_ballast").unwrap();
+    assert_eq!(rows.len(), 21);
+    for (n, r) in rows.iter().enumerate() {
+        assert_eq!(r[a].is_nan(), n % 5 != 0, "row {n}");
+        assert_eq!(r[b].is_nan(), n % 2 != 0, "row {n}");
+        assert!(!r[1].is_nan());
+    }
+    assert!(rows[20][a] != 0.0);
+}
