@@ -100,6 +100,12 @@ impl std::fmt::Display for Summary {
         let hist: Vec<String> = hist.iter().map(|(k, n)| format!("{k}:{n}")).collect();
         writeln!(
             f,
+            "Wall time per macro step {:.3} us, per iteration {:.3} us",
+            1e6 * self.wall.as_secs_f64() / s.steps.max(1) as f64,
+            1e6 * self.wall.as_secs_f64() / s.iterations.max(1) as f64
+        )?;
+        writeln!(
+            f,
             "Iterations per step (iterations:steps): {}",
             hist.join(" ")
         )?;

@@ -360,6 +360,19 @@ impl System {
                     )
                     .into());
             }
+            if caps.can_be_instantiated_only_once_per_process
+                && unit_fmus[..i].iter().any(|f| Arc::ptr_eq(f, fmu))
+            {
+                return Err(scene
+                    .invalid(
+                        u.name.span(),
+                        format!(
+                            "unit '{name}': {} has canBeInstantiatedOnlyOncePerProcess=\"true\" and is already instantiated by another unit",
+                            fmu.path.display()
+                        ),
+                    )
+                    .into());
+            }
             let mut instance = fmu.instantiate(&name)?;
             instance.setup_experiment(scene.experiment.start, Some(scene.experiment.stop))?;
             for (key, value) in &u.parameters {
