@@ -363,6 +363,11 @@ impl Master {
             bar.finish_and_clear();
         }
         if let Err(e) = &result {
+            for u in &self.system.units {
+                for message in u.instance.take_messages() {
+                    let _ = self.log.line(&format!("# unit '{}': {message}", u.name));
+                }
+            }
             let _ = self.log.line(&format!(
                 "# FAILED: {}",
                 e.to_string().replace('\n', "\n# ")
@@ -566,6 +571,23 @@ impl Master {
                 .acceleration
                 .update(&mut self.tear_x, &self.tear_x_tilde);
             for (i, &l) in self.system.tear.iter().enumerate() {
+                if !self.tear_x[i].is_finite() {
+                    let link = &self.system.links[l];
+                    return Err(MasterError::Coupling(Box::new(CouplingFailure {
+                        time: t,
+                        step: step_no,
+                        h,
+                        iteration: k,
+                        reason: format!(
+                            "the {} update gave a non-finite iterate {}",
+                            self.acceleration.name(),
+                            self.tear_x[i]
+                        ),
+                        unit: self.system.units[link.unit].name.clone(),
+                        variable: link.name.clone(),
+                        history: format_residuals(&self.residuals),
+                    })));
+                }
                 self.guess[l] = self.tear_x[i];
             }
         }
@@ -578,6 +600,12 @@ impl Master {
         self.history.push((t + h, tear_values));
         if self.history.len() > 3 {
             self.history.remove(0);
+        }
+        for u in &self.system.units {
+            for message in u.instance.take_messages() {
+                self.log
+                    .line(&format!("# t = {:e} unit '{}': {message}", t + h, u.name))?;
+            }
         }
         self.stats.steps += 1;
         self.stats.iterations += iterations as u64;

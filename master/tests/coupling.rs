@@ -194,9 +194,13 @@ fn nan_from_a_unit_stops_the_run_naming_unit_variable_and_time_and_keeps_the_csv
     let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("runs/nan/out");
     let (_, rows) = master::output::read_csv(&dir.join("results.csv")).unwrap();
     assert_eq!(rows.len(), 25);
-    assert!(std::fs::read_to_string(dir.join("coupling.log"))
-        .unwrap()
-        .contains("# FAILED"));
+    let log = std::fs::read_to_string(dir.join("coupling.log")).unwrap();
+    assert!(log.contains("# FAILED"));
+    // The FMU's warning (formatted by the C shim) reached the log.
+    assert!(
+        log.contains("unit 'rail': [fmi2Warning] rail logAll: output is NaN from t = 0.0025 s on (nan_at = 0.0025)"),
+        "{log}"
+    );
 }
 
 #[test]
