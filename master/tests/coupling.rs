@@ -379,3 +379,34 @@ fn decimated_variables_are_recorded_only_on_their_steps() {
     }
     assert!(rows[20][a] != 0.0);
 }
+
+#[test]
+fn integer_and_string_variables_round_trip_through_the_importer() {
+    let Some(track) = common::track() else {
+        eprintln!("NOT YET: no track.fmu; integer/string round trip skipped");
+        return;
+    };
+    let fmu = master::fmu::Fmu::load(&track).unwrap();
+    let mut inst = fmu.instantiate("t").unwrap();
+    let vr = |n: &str| fmu.variable(n).unwrap().value_reference;
+    inst.set_integer(&[vr("coupled_tie")], &[12]).unwrap();
+    inst.set_string(&[vr("irregularity_file")], &[""]).unwrap();
+    inst.setup_experiment(0.0, None).unwrap();
+    inst.enter_initialization_mode().unwrap();
+    let mut i = [0];
+    inst.get_integer(&[vr("coupled_tie")], &mut i).unwrap();
+    assert_eq!(i, [12]);
+    assert_eq!(inst.get_string(&[vr("train")]).unwrap(), ["acela"]);
+    assert_eq!(inst.get_string(&[vr("irregularity_file")]).unwrap(), [""]);
+    inst.exit_initialization_mode().unwrap();
+    // An out-of-range integer parameter is refused at initialisation with the field's name.
+    let mut bad = fmu.instantiate("bad").unwrap();
+    bad.set_integer(&[vr("coupled_tie")], &[99]).unwrap();
+    bad.setup_experiment(0.0, None).unwrap();
+    bad.enter_initialization_mode().unwrap();
+    let e = bad.exit_initialization_mode().unwrap_err().to_string();
+    assert!(
+        e.contains("unit 'bad': fmi2ExitInitializationMode returned fmi2Error"),
+        "{e}"
+    );
+}

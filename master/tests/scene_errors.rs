@@ -194,3 +194,24 @@ fn an_fmu_with_a_broken_description_is_refused() {
         "{msg}"
     );
 }
+
+#[test]
+fn connection_type_mismatch_names_both_ends() {
+    let int_x = common::mass_variant("intx", |xml| {
+        xml.replace(
+            r#"causality="output" variability="continuous" initial="exact"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="v""#,
+            r#"causality="output" variability="discrete" initial="exact"><Integer start="0"/></ScalarVariable>
+    <ScalarVariable name="v""#,
+        )
+    });
+    let text = base().replace(
+        &common::mass().display().to_string(),
+        &int_x.display().to_string(),
+    );
+    let msg = error_of(&text, "type-mismatch");
+    assert!(
+        msg.contains("connection 'rail.x' (Integer) -> 'pad.u_rail' (Real): types differ"),
+        "{msg}"
+    );
+}
