@@ -121,12 +121,16 @@ fn resume_after_a_kill_reproduces_the_uninterrupted_run() {
 }
 
 #[test]
+/// Every scene in scenes/ (files starting with `_` are scratch and skipped).
 fn shipped_scenes_parse_and_check_when_their_fmus_exist() {
     let dir = common::workspace().join("scenes");
     let mut n = 0;
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
-        if path.extension().is_some_and(|e| e == "toml") {
+        let scratch = path
+            .file_name()
+            .is_some_and(|n| n.to_string_lossy().starts_with('_'));
+        if path.extension().is_some_and(|e| e == "toml") && !scratch {
             master::scene::Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
             n += 1;
             if common::track().is_some() {
