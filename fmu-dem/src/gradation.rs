@@ -82,7 +82,11 @@ impl Gradation {
         for k in 1..n {
             if d <= self.sizes[k] {
                 let (l0, l1) = (self.sizes[k - 1].ln(), self.sizes[k].ln());
-                let t = if l1 > l0 { (d.ln() - l0) / (l1 - l0) } else { 1.0 };
+                let t = if l1 > l0 {
+                    (d.ln() - l0) / (l1 - l0)
+                } else {
+                    1.0
+                };
                 return self.passing[k - 1] + t * (self.passing[k] - self.passing[k - 1]);
             }
         }

@@ -1,3 +1,20 @@
-//! Single-crosstie ballast DEM unit (seed paper, "Single-Crosstie DEM Simulation Model").
+//! # fmu-dem — the single-crosstie ballast DEM unit
+//!
+//! The seed paper's "Single-Crosstie DEM Simulation Model" (Figures 2 and 3) as an FMI 2.0
+//! Co-Simulation FMU (modelIdentifier `dem`) that replaces the mass blocks of one crosstie.
+//!
+//! Physics (no FMI): [`gradation`] (AREMA No. 24 sizes), [`shapes`] (polyhedra and their
+//! angularity index), [`assembly`] (box, preparation, checks, file), [`sim`] (loads in, crosstie
+//! motion out, rollback), [`probes`] (particle accelerations, contact fabric, VTK),
+//! [`calibration`] (support stiffness vs contact stiffness). FMI glue: [`unit`].
+//! The DEM engine itself is the `dem` crate.
+
+pub mod assembly;
+pub mod calibration;
 pub mod gradation;
+pub mod probes;
 pub mod shapes;
+pub mod sim;
+pub mod unit;
+
+pub use unit::DemUnit;

@@ -162,7 +162,8 @@ pub fn outline_angularity(points: &[(f64, f64)]) -> (f64, f64) {
         outline.push((c.0 + r * d.0, c.1 + r * d.1));
         // ellipse radius at angle φ relative to its major axis
         let phi = th - theta0;
-        let re = a_axis * b_axis / ((b_axis * phi.cos()).powi(2) + (a_axis * phi.sin()).powi(2)).sqrt();
+        let re =
+            a_axis * b_axis / ((b_axis * phi.cos()).powi(2) + (a_axis * phi.sin()).powi(2)).sqrt();
         ellipse.push((c.0 + re * d.0, c.1 + re * d.1));
     }
     let ao = interior_angles(&outline);
@@ -198,10 +199,13 @@ pub fn shape_indices(p: &ConvexPolyhedron) -> ShapeIndices {
     }
     let mut ext = [0.0; 3];
     for (k, e) in ext.iter_mut().enumerate() {
-        let (lo, hi) = p.vertices.iter().fold((f64::INFINITY, -f64::INFINITY), |(lo, hi), x| {
-            let c = x.to_array()[k];
-            (lo.min(c), hi.max(c))
-        });
+        let (lo, hi) = p
+            .vertices
+            .iter()
+            .fold((f64::INFINITY, -f64::INFINITY), |(lo, hi), x| {
+                let c = x.to_array()[k];
+                (lo.min(c), hi.max(c))
+            });
         *e = hi - lo;
     }
     ext.sort_by(|a, b| b.total_cmp(a));

@@ -1,1 +1,229 @@
-fn main() {}
+//! `ballast`: prepare, check, calibrate and benchmark the single-crosstie ballast assembly.
+//!
+//! ```text
+//! cargo run --release -p fmu-dem --bin ballast -- prepare --preset seed --out target/ballast/default.bin
+//! cargo run --release -p fmu-dem --bin ballast -- check fmu-dem/resources/default.bin
+//! cargo run --release -p fmu-dem --bin ballast -- calibrate --assembly fmu-dem/resources/default.bin
+//! cargo run --release -p fmu-dem --bin ballast -- bench --assembly fmu-dem/resources/default.bin
+//! ```
+
+use anyhow::{bail, Context, Result};
+use clap::{Parser, Subcommand, ValueEnum};
+use dem_unit::assembly::{Assembly, PrepSpec};
+use dem_unit::calibration::{self, LoadPulse};
+use dem_unit::sim::{Sim, SimOptions};
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Instant;
+
+#[derive(Parser)]
+#[command(about = "Single-crosstie ballast DEM: prepare, check, calibrate, benchmark")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Preset {
+    /// The seed paper's box (5.4 m × 0.6 m, tie 2.6 m), AREMA No. 24 sizes.
+    Seed,
+    /// A 1.2 m × 0.3 m box with a 0.5 m tie stub and sizes × 1.6 (a few hundred particles).
+    Small,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Prepares an assembly and writes it.
+    Prepare {
+        #[arg(long, value_enum, default_value = "seed")]
+        preset: Preset,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Factor on the particle sizes (overrides the preset's).
+        #[arg(long)]
+        size_scale: Option<f64>,
+        /// Approximate particle count; sets the size scale (overrides --size-scale).
+        #[arg(long)]
+        particles: Option<usize>,
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Prints the checks of an assembly.
+    Check { assembly: PathBuf },
+    /// Half-sine loading for several k_n; fits support stiffness vs k_n; picks k_n for a target.
+    Calibrate {
+        #[arg(long)]
+        assembly: PathBuf,
+        /// Normal stiffnesses (N/m), comma separated.
+        #[arg(long, default_value = "1e6,2e6,4e6")]
+        kn: String,
+        /// Target ballast support stiffness (N/m) of the whole tie.
+        #[arg(long, default_value_t = 1.2e8)]
+        target: f64,
+        /// Amplitude of the rail-seat half-sine (N); default: the preset's ACELA value.
+        #[arg(long)]
+        amplitude: Option<f64>,
+        #[arg(long, default_value = "target/ballast/calibration")]
+        out_dir: PathBuf,
+    },
+    /// Wall time per simulated second under a half-sine load, save/restore cost, projections.
+    Bench {
+        #[arg(long)]
+        assembly: PathBuf,
+        /// Simulated time per run (s).
+        #[arg(long, default_value_t = 0.01)]
+        duration: f64,
+    },
+}
+
+fn main() -> Result<()> {
+    match Cli::parse().command {
+        Command::Prepare {
+            preset,
+            seed,
+            size_scale,
+            particles,
+            out,
+        } => {
+            let mut spec = match preset {
+                Preset::Seed => PrepSpec::seed_model(seed),
+                Preset::Small => PrepSpec::small(seed),
+            };
+            if let Some(s) = size_scale {
+                spec.size_scale = s;
+            }
+            if let Some(n) = particles {
+                if n == 0 {
+                    bail!("--particles must be > 0");
+                }
+                let full = dem_unit::assembly::estimated_count(&spec);
+                spec.size_scale *= (full as f64 / n as f64).cbrt();
+            }
+            let t = Instant::now();
+            let a = Assembly::prepare(&spec, |s| {
+                eprintln!("[{:8.1} s] {s}", t.elapsed().as_secs_f64())
+            })
+            .context("preparing the assembly")?;
+            a.write(&out)?;
+            let c = a.checks()?;
+            println!(
+                "wrote {} ({} bytes): {} particles, prepared in {:.1} s wall, {:.3} s simulated",
+                out.display(),
+                std::fs::metadata(&out).map(|m| m.len()).unwrap_or(0),
+                a.particles.len(),
+                a.report.wall_time,
+                a.report.simulated_time
+            );
+            println!("{c:#?}");
+        }
+        Command::Check { assembly } => {
+            let a = Assembly::read(&assembly)?;
+            println!("{:#?}", a.report);
+            println!("{:#?}", a.checks()?);
+        }
+        Command::Calibrate {
+            assembly,
+            kn,
+            target,
+            amplitude,
+            out_dir,
+        } => {
+            let a = Arc::new(Assembly::read(&assembly)?);
+            let ks: Vec<f64> = kn
+                .split(',')
+                .map(|s| {
+                    s.trim()
+                        .parse::<f64>()
+                        .with_context(|| format!("k_n '{s}'"))
+                })
+                .collect::<Result<_>>()?;
+            let mut pulse = LoadPulse::acela(&a.spec.geometry);
+            if let Some(f) = amplitude {
+                pulse.amplitude = f;
+            }
+            eprintln!("{pulse:?}");
+            let r = calibration::calibrate(&a, &ks, target, &pulse, |s| eprintln!("{s}"))?;
+            std::fs::create_dir_all(&out_dir)?;
+            let csv = out_dir.join("calibration.csv");
+            std::fs::write(&csv, calibration::csv(&r))?;
+            let svg = out_dir.join("calibration.svg");
+            std::fs::write(&svg, calibration::svg(&r))?;
+            println!("{}", calibration::csv(&r));
+            println!(
+                "fit K = {:.4e} + {:.4} k_n (r² {:.4}); k_n for {:.3e} N/m: {:.4e} N/m; wrote {} and {}",
+                r.intercept,
+                r.slope,
+                r.r_squared,
+                target,
+                r.k_for_target,
+                csv.display(),
+                svg.display()
+            );
+        }
+        Command::Bench { assembly, duration } => bench(&assembly, duration)?,
+    }
+    Ok(())
+}
+
+fn bench(path: &std::path::Path, duration: f64) -> Result<()> {
+    let a = Arc::new(Assembly::read(path)?);
+    let pulse = LoadPulse::acela(&a.spec.geometry);
+    println!(
+        "assembly {}: {} particles, Δt {:.3e} s; load: rail-seat half-sine {:.0} N over {:.4} s",
+        path.display(),
+        a.particles.len(),
+        a.time_step,
+        pulse.amplitude,
+        pulse.duration
+    );
+    println!("| threads | simulated (s) | wall (s) | wall per simulated s | particle-steps/s |");
+    println!("|---|---|---|---|---|");
+    let mut per_second = Vec::new();
+    for threads in [1usize, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()?;
+        let (wall, steps) = pool.install(|| -> Result<(f64, f64)> {
+            let mut s = Sim::new(a.clone(), SimOptions::default())?;
+            let h = 1e-3;
+            let n = (duration / h).round() as usize;
+            let t0 = Instant::now();
+            for k in 0..n {
+                let t = k as f64 * h;
+                s.advance(h, pulse.force(t + 0.5 * h), 0.0)?;
+            }
+            Ok((t0.elapsed().as_secs_f64(), duration / s.time_step()))
+        })?;
+        let ps = wall / duration;
+        per_second.push(ps);
+        println!(
+            "| {threads} | {duration} | {wall:.2} | {ps:.1} | {:.3e} |",
+            steps * a.particles.len() as f64 / wall
+        );
+    }
+    // save + restore as the FMU does it (clone_from of the model)
+    let mut s = Sim::new(a.clone(), SimOptions::default())?;
+    s.advance(1e-3, -1000.0, 0.0)?;
+    let mut saved = s.clone();
+    let reps = 20;
+    let t0 = Instant::now();
+    for _ in 0..reps {
+        saved.clone_from(&s);
+        s.clone_from(&saved);
+    }
+    let save_restore = t0.elapsed().as_secs_f64() / reps as f64;
+    let step = per_second[1] * 0.01;
+    println!(
+        "save + restore: {:.3} ms; one 0.01 s coupling step {:.3} s (2 threads): save/restore share {:.2} % per iteration",
+        save_restore * 1e3,
+        step,
+        100.0 * save_restore / (step + save_restore)
+    );
+    let passage = 4.1;
+    println!(
+        "projection for the ACELA passage ({passage} s): explicit coupling {:.0} s wall; iterative (5 iterations/step) {:.0} s wall (2 threads, this assembly)",
+        passage * per_second[1],
+        passage * 5.0 * (per_second[1] + save_restore / 0.01)
+    );
+    Ok(())
+}

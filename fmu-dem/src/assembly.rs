@@ -1,0 +1,937 @@
+//! The single-crosstie ballast assembly (seed paper Figure 2a): geometry, preparation
+//! (deposition in lifts, compaction, shoulder shaping, crosstie seating, settling), checks, and
+//! the versioned file it is stored in.
+//!
+//! Axes: x along the crosstie, y along the track, z up; origin on the rigid base at the centre of
+//! the box. The crosstie's bottom is at z = `depth_below_tie`, the crib surface at `crib_depth`,
+//! the shoulders fall from the crest at |x| = L/2 − crib_depth·slope to the toe at |x| = L/2.
+
+use crate::gradation::{mean_cube, sample_sizes, Gradation, GradationSummary};
+use crate::shapes::{generate_library, pick_class, LibraryShape, ShapeClass, SEED_CLASSES};
+use dem::{
+    BodySpec, ContactParams, ContactTable, ConvexPolyhedron, DemError, Rng, Shape, SimConfig,
+    State, Vec3, Wall, World,
+};
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// Box, shoulder and crosstie dimensions (m) and the crosstie mass (kg).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Geometry {
+    /// Box length along the crosstie (m). Seed: 5.4.
+    pub box_length: f64,
+    /// Box width along the track, between the rigid frictional walls (m). Seed: 0.6.
+    pub box_width: f64,
+    /// Ballast depth below the crosstie (m). Seed: 0.305.
+    pub depth_below_tie: f64,
+    /// Ballast depth in the crib and on the shoulder crest (m). Seed: 0.4.
+    pub crib_depth: f64,
+    /// Shoulder slope, horizontal per vertical (−). Seed: 1:1.75.
+    pub shoulder_slope: f64,
+    /// Crosstie length (m). Seed: 2.6.
+    pub tie_length: f64,
+    /// Crosstie width (m). Seed: 0.29.
+    pub tie_width: f64,
+    /// Crosstie height (m). Seed: 0.2.
+    pub tie_height: f64,
+    /// Crosstie mass (kg): 300 kg, middle of the 270–360 kg of a US concrete tie
+    /// (parameters.md §3, "typical, unverified").
+    pub tie_mass: f64,
+    /// Rail-seat distance from the crosstie centre (m): 0.75 (half of the 1.5 m between rail
+    /// centres of standard gauge 1435 mm + 65 mm head width).
+    pub rail_seat: f64,
+}
+
+impl Geometry {
+    /// The seed paper's model (Figure 2a).
+    pub fn seed() -> Self {
+        Geometry {
+            box_length: 5.4,
+            box_width: 0.6,
+            depth_below_tie: 0.305,
+            crib_depth: 0.4,
+            shoulder_slope: 1.75,
+            tie_length: 2.6,
+            tie_width: 0.29,
+            tie_height: 0.2,
+            tie_mass: 300.0,
+            rail_seat: 0.75,
+        }
+    }
+
+    /// A small box for tests and quick runs: same depths ratio, 1.2 m × 0.3 m, a 0.5 m tie stub of
+    /// proportional mass, rail seats at ±0.15 m.
+    pub fn small() -> Self {
+        Geometry {
+            box_length: 1.2,
+            box_width: 0.3,
+            depth_below_tie: 0.12,
+            crib_depth: 0.16,
+            shoulder_slope: 1.75,
+            tie_length: 0.5,
+            tie_width: 0.145,
+            tie_height: 0.1,
+            tie_mass: 300.0 * 0.5 * 0.145 * 0.1 / (2.6 * 0.29 * 0.2),
+            rail_seat: 0.15,
+        }
+    }
+
+    /// Crest half-width |x| where the shoulder slope starts (m).
+    pub fn crest(&self) -> f64 {
+        0.5 * self.box_length - self.crib_depth * self.shoulder_slope
+    }
+
+    /// Height of the target ballast surface at x (m), ignoring the tie.
+    pub fn surface(&self, x: f64) -> f64 {
+        let c = self.crest();
+        if x.abs() <= c {
+            self.crib_depth
+        } else {
+            (self.crib_depth - (x.abs() - c) / self.shoulder_slope).max(0.0)
+        }
+    }
+
+    /// Bulk volume of the ballast (m³): trapezoid section × width, minus the embedded tie.
+    pub fn bulk_volume(&self) -> f64 {
+        let top = 2.0 * self.crest();
+        let section = 0.5 * (top + self.box_length) * self.crib_depth;
+        let embedded =
+            (self.crib_depth - self.depth_below_tie).max(0.0) * self.tie_length * self.tie_width;
+        section * self.box_width - embedded
+    }
+
+    /// Refuses inconsistent dimensions with a message naming the quantity.
+    pub fn validate(&self) -> Result<(), String> {
+        let pos = [
+            ("box_length", self.box_length),
+            ("box_width", self.box_width),
+            ("depth_below_tie", self.depth_below_tie),
+            ("crib_depth", self.crib_depth),
+            ("shoulder_slope", self.shoulder_slope),
+            ("tie_length", self.tie_length),
+            ("tie_width", self.tie_width),
+            ("tie_height", self.tie_height),
+            ("tie_mass", self.tie_mass),
+        ];
+        for (n, v) in pos {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("geometry: {n} = {v} must be finite and > 0"));
+            }
+        }
+        if self.crest() < 0.5 * self.tie_length {
+            return Err(format!(
+                "geometry: shoulder crest |x| = {:.3} m lies inside the tie (half length {:.3} m)",
+                self.crest(),
+                0.5 * self.tie_length
+            ));
+        }
+        if self.tie_width > self.box_width {
+            return Err("geometry: tie_width exceeds box_width".into());
+        }
+        Ok(())
+    }
+}
+
+/// Settings of the preparation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PrepSpec {
+    /// Geometry.
+    pub geometry: Geometry,
+    /// Random seed (shapes, sizes, placement).
+    pub seed: u64,
+    /// Factor on all particle sizes (1 = AREMA No. 24); > 1 gives fewer particles for quick runs.
+    pub size_scale: f64,
+    /// Library shapes per class.
+    pub shapes_per_class: usize,
+    /// Particle density (kg/m³): 2650 (granite, parameters.md §5).
+    pub density: f64,
+    /// Contact law of the dynamic phase (k_n, k_s = k_n/2, μ, ζ).
+    pub contact: ContactParams,
+    /// Friction coefficient during deposition (low friction densifies: the compaction method).
+    pub deposition_friction: f64,
+    /// Contact damping ratio during preparation (−).
+    pub preparation_damping: f64,
+    /// Cundall local damping while settling (−).
+    pub local_damping: f64,
+    /// Porosity assumed to size the particle count (−).
+    pub target_porosity: f64,
+    /// Extra particles for shoulder trimming (fraction of the estimate).
+    pub overfill: f64,
+    /// Height of the loose column placed per deposition lift (m).
+    pub lift_height: f64,
+    /// Downward launch speed of a lift (m/s).
+    pub launch_speed: f64,
+    /// Seating load on the crosstie, total (N), applied while seating and removed before the
+    /// final settling.
+    pub seating_load: f64,
+    /// Settled when the kinetic energy per particle is below this (J) …
+    pub kinetic_energy_per_particle: f64,
+    /// … and Σ|unbalanced force| / Σ|contact force| over the particles is below this (−).
+    pub unbalanced_ratio: f64,
+    /// Longest settling phase (s of simulated time).
+    pub max_settle_time: f64,
+    /// Time step as a fraction of the engine's critical step (≤ its safety factor 0.5).
+    pub time_step_fraction: f64,
+}
+
+impl PrepSpec {
+    /// The seed paper's assembly (≥ 10,000 particles) with the given seed.
+    pub fn seed_model(seed: u64) -> Self {
+        PrepSpec {
+            geometry: Geometry::seed(),
+            seed,
+            size_scale: 1.0,
+            shapes_per_class: 20,
+            density: 2650.0,
+            contact: ContactParams::ballast(),
+            deposition_friction: 0.1,
+            preparation_damping: 0.3,
+            local_damping: 0.7,
+            target_porosity: 0.42,
+            overfill: 0.12,
+            lift_height: 0.3,
+            launch_speed: 1.5,
+            seating_load: 40_000.0,
+            kinetic_energy_per_particle: 1e-6,
+            unbalanced_ratio: 0.02,
+            max_settle_time: 1.0,
+            time_step_fraction: 0.45,
+        }
+    }
+
+    /// A small assembly (a few hundred particles, seconds to prepare) for tests.
+    pub fn small(seed: u64) -> Self {
+        PrepSpec {
+            geometry: Geometry::small(),
+            size_scale: 1.6,
+            shapes_per_class: 4,
+            seating_load: 2_000.0,
+            lift_height: 0.15,
+            ..PrepSpec::seed_model(seed)
+        }
+    }
+}
+
+/// Particle count the preparation of `spec` will generate (before trimming), from the bulk volume,
+/// the assumed porosity, the gradation and a mean shape volume of 0.30 (unit sieve size; the
+/// library's actual mean is used by the preparation itself).
+pub fn estimated_count(spec: &PrepSpec) -> usize {
+    let mean_volume = mean_cube(&Gradation::arema24()) * spec.size_scale.powi(3) * 0.30;
+    let solid = spec.geometry.bulk_volume() * (1.0 - spec.target_porosity);
+    ((solid / mean_volume) * (1.0 + spec.overfill)).ceil() as usize
+}
+
+/// One ballast particle: library shape and sieve size.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Particle {
+    /// Index into the shape library.
+    pub shape: u32,
+    /// Sieve size = intermediate principal extent = engine scale (m).
+    pub size: f64,
+}
+
+/// Numbers of the preparation, for the report.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct PrepReport {
+    /// Particles in the final assembly.
+    pub particles: usize,
+    /// Particles generated before trimming.
+    pub generated: usize,
+    /// Wall time of the preparation (s).
+    pub wall_time: f64,
+    /// Simulated time of the preparation (s).
+    pub simulated_time: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Time step (s).
+    pub time_step: f64,
+    /// Kinetic energy per particle at the end (J).
+    pub kinetic_energy_per_particle: f64,
+    /// Σ|unbalanced| / Σ|contact force| at the end (−).
+    pub unbalanced_ratio: f64,
+    /// Whether both thresholds were met.
+    pub settled: bool,
+    /// Log lines of the phases.
+    pub log: Vec<String>,
+}
+
+/// Results of the assembly's own checks.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AssemblyChecks {
+    /// Particle count.
+    pub particles: usize,
+    /// Porosity in the control volume under the tie (−).
+    pub porosity: f64,
+    /// Largest contact overlap relative to the smaller particle size (−).
+    pub max_overlap_ratio: f64,
+    /// Achieved gradation (by mass).
+    pub gradation: GradationSummary,
+    /// Mean angularity index of the particles, our convex-outline scale (°).
+    pub mean_angularity: f64,
+    /// Mean flat-and-elongated ratio (−).
+    pub mean_flat_elongated: f64,
+    /// Largest flat-and-elongated ratio (−).
+    pub max_flat_elongated: f64,
+    /// Mean coordination number (contacts per particle, walls and tie included).
+    pub coordination: f64,
+}
+
+/// Current version of the assembly file format.
+pub const FORMAT_VERSION: u32 = 1;
+/// First bytes of an assembly file.
+pub const MAGIC: &[u8; 16] = b"FMU-DEM-ASSEMBLY";
+
+/// A prepared assembly: everything needed to rebuild the world and continue bit for bit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Assembly {
+    /// Format version (`FORMAT_VERSION`).
+    pub version: u32,
+    /// How it was made.
+    pub spec: PrepSpec,
+    /// Shape library (unit sieve size).
+    pub shapes: Vec<LibraryShape>,
+    /// Particles (bodies 0..n); the crosstie is body n.
+    pub particles: Vec<Particle>,
+    /// Walls: base, two ends (x), two faces (y).
+    pub walls: Vec<Wall>,
+    /// Time step of the dynamic phase (s).
+    pub time_step: f64,
+    /// Engine state at the end of the preparation (poses, velocities, contact histories).
+    pub state: State,
+    /// Preparation report.
+    pub report: PrepReport,
+}
+
+/// Errors of the assembly.
+#[derive(Debug, thiserror::Error)]
+pub enum AssemblyError {
+    /// Engine error, with the phase.
+    #[error("{phase}: {source}")]
+    Engine {
+        /// Phase of the preparation or use.
+        phase: &'static str,
+        /// Engine error.
+        source: DemError,
+    },
+    /// Bad settings.
+    #[error("{0}")]
+    Invalid(String),
+    /// File problems.
+    #[error("{path}: {message}")]
+    File {
+        /// File path.
+        path: String,
+        /// What went wrong.
+        message: String,
+    },
+}
+
+fn eng(phase: &'static str) -> impl FnOnce(DemError) -> AssemblyError {
+    move |source| AssemblyError::Engine { phase, source }
+}
+
+/// The crosstie shape (cuboid) for a geometry.
+fn tie_shape(g: &Geometry) -> Result<ConvexPolyhedron, DemError> {
+    ConvexPolyhedron::cuboid(Vec3::new(
+        0.5 * g.tie_length,
+        0.5 * g.tie_width,
+        0.5 * g.tie_height,
+    ))
+}
+
+/// Walls of the box: base (z = 0), ends (x = ±L/2), faces (y = ±W/2), all frictional.
+fn box_walls(g: &Geometry) -> Vec<Wall> {
+    let (hl, hw) = (0.5 * g.box_length, 0.5 * g.box_width);
+    vec![
+        Wall::new(Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0)),
+        Wall::new(Vec3::new(-hl, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0)),
+        Wall::new(Vec3::new(hl, 0.0, 0.0), Vec3::new(-1.0, 0.0, 0.0)),
+        Wall::new(Vec3::new(0.0, -hw, 0.0), Vec3::new(0.0, 1.0, 0.0)),
+        Wall::new(Vec3::new(0.0, hw, 0.0), Vec3::new(0.0, -1.0, 0.0)),
+    ]
+}
+
+/// Pose and velocity of one body for rebuilding a world.
+#[derive(Clone, Copy)]
+struct Pose {
+    position: Vec3,
+    orientation: dem::Quat,
+    velocity: Vec3,
+}
+
+/// Adapter for the missing `World::remove_bodies`: a new world with the kept particles at their
+/// current poses (contact histories are lost; the caller settles again).
+#[allow(clippy::too_many_arguments)]
+fn build_world(
+    config: SimConfig,
+    contact: ContactParams,
+    shapes: &[LibraryShape],
+    particles: &[Particle],
+    poses: &[Pose],
+    density: f64,
+    geometry: &Geometry,
+    walls: &[Wall],
+    tie: Option<Pose>,
+) -> Result<World, DemError> {
+    let mut w = World::new(config, ContactTable::uniform(1, contact))?;
+    for s in shapes {
+        w.add_shape(Shape::Polyhedron(Box::new(s.polyhedron.clone())));
+    }
+    for (p, q) in particles.iter().zip(poses) {
+        w.add_body(
+            BodySpec::new(p.shape as usize, q.position)
+                .scale(p.size)
+                .density(density)
+                .orientation(q.orientation)
+                .velocity(q.velocity),
+        )?;
+    }
+    for wall in walls {
+        w.add_wall(*wall)?;
+    }
+    if let Some(t) = tie {
+        let ts = tie_shape(geometry)?;
+        let rho = geometry.tie_mass / ts.volume;
+        let id = w.add_shape(Shape::Polyhedron(Box::new(ts)));
+        w.add_body(
+            BodySpec::new(id, t.position)
+                .density(rho)
+                .orientation(t.orientation)
+                .velocity(t.velocity),
+        )?;
+    }
+    Ok(w)
+}
+
+fn poses_of(world: &World, n: usize) -> Vec<Pose> {
+    (0..n)
+        .map(|b| Pose {
+            position: world.position(b),
+            orientation: world.orientation(b),
+            velocity: Vec3::ZERO,
+        })
+        .collect()
+}
+
+/// Kinetic energy per particle (J) and Σ|F_contact + m g| / Σ|F_contact| over particles.
+pub fn equilibrium_measures(world: &World, particles: usize) -> (f64, f64) {
+    let g = world.config().gravity;
+    let (mut num, mut den, mut ke) = (0.0, 0.0, 0.0);
+    for b in 0..particles {
+        let p = world.body(b);
+        let fc = world.contact_force(b);
+        num += (fc + g * p.mass).norm();
+        den += fc.norm();
+        ke += 0.5 * p.mass * world.velocity(b).norm_squared();
+    }
+    (ke / particles.max(1) as f64, num / den.max(1e-300))
+}
+
+/// Steps with local damping until both equilibrium thresholds hold or `max_time` passes.
+/// Returns (settled, KE per particle, unbalanced ratio).
+fn settle_until(
+    world: &mut World,
+    particles: usize,
+    spec: &PrepSpec,
+    max_time: f64,
+    min_time: f64,
+) -> Result<(bool, f64, f64), DemError> {
+    let t0 = world.time();
+    let chunk = ((0.005 / world.config().time_step).ceil() as u64).max(1);
+    loop {
+        world.run(chunk)?;
+        let (ke, ub) = equilibrium_measures(world, particles);
+        let ok = ke <= spec.kinetic_energy_per_particle && ub <= spec.unbalanced_ratio;
+        let t = world.time() - t0;
+        if (ok && t >= min_time) || t >= max_time {
+            return Ok((ok, ke, ub));
+        }
+    }
+}
+
+impl Assembly {
+    /// Prepares an assembly (deterministic for a given spec). `progress` receives log lines.
+    pub fn prepare(
+        spec: &PrepSpec,
+        mut progress: impl FnMut(&str),
+    ) -> Result<Assembly, AssemblyError> {
+        let start = Instant::now();
+        let g = spec.geometry;
+        g.validate().map_err(AssemblyError::Invalid)?;
+        if !(spec.size_scale > 0.0 && spec.size_scale.is_finite()) {
+            return Err(AssemblyError::Invalid(format!(
+                "size_scale = {} must be > 0",
+                spec.size_scale
+            )));
+        }
+        let mut log = Vec::new();
+        let mut say = |s: String, log: &mut Vec<String>| {
+            progress(&s);
+            log.push(s);
+        };
+        let mut rng = Rng::new(spec.seed);
+        let classes: &[ShapeClass] = &SEED_CLASSES;
+        let (shapes, tried) = generate_library(classes, spec.shapes_per_class.max(1), &mut rng);
+        say(
+            format!(
+                "shape library: {} shapes from {tried} candidates",
+                shapes.len()
+            ),
+            &mut log,
+        );
+        // particle count from the bulk volume, porosity and the mean particle volume
+        let curve = Gradation::arema24();
+        let mean_unit_volume =
+            shapes.iter().map(|s| s.polyhedron.volume).sum::<f64>() / shapes.len() as f64;
+        let mean_volume = mean_cube(&curve) * spec.size_scale.powi(3) * mean_unit_volume;
+        let solid = g.bulk_volume() * (1.0 - spec.target_porosity);
+        let count = ((solid / mean_volume) * (1.0 + spec.overfill)).ceil() as usize;
+        let sizes = sample_sizes(&curve, count, &mut rng);
+        let by_class: Vec<Vec<u32>> = (0..classes.len())
+            .map(|c| {
+                shapes
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, s)| s.class == c)
+                    .map(|(k, _)| k as u32)
+                    .collect()
+            })
+            .collect();
+        let mut particles: Vec<Particle> = sizes
+            .iter()
+            .map(|&d| {
+                let c = pick_class(classes, &mut rng);
+                let list = &by_class[c];
+                Particle {
+                    shape: list[(rng.next_u64() % list.len() as u64) as usize],
+                    size: d * spec.size_scale,
+                }
+            })
+            .collect();
+        say(
+            format!(
+                "{count} particles for a bulk volume of {:.4} m³ at porosity {:.2}",
+                g.bulk_volume(),
+                spec.target_porosity
+            ),
+            &mut log,
+        );
+        // world for deposition: low friction, high contact damping
+        let prep_contact = ContactParams {
+            friction: spec.deposition_friction,
+            damping_ratio: spec.preparation_damping,
+            ..spec.contact
+        };
+        let walls = box_walls(&g);
+        let mut config = SimConfig {
+            time_step: 1e-6,
+            ..SimConfig::default()
+        };
+        // time step from the critical step of the smallest particle
+        let time_step = {
+            let probe: Vec<Particle> = vec![*particles
+                .iter()
+                .min_by(|a, b| a.size.total_cmp(&b.size))
+                .expect("at least one particle")];
+            let mut critical = f64::INFINITY;
+            for s in 0..shapes.len() {
+                let mut p = probe.clone();
+                p[0].shape = s as u32;
+                let w = build_world(
+                    config,
+                    spec.contact,
+                    &shapes,
+                    &p,
+                    &[Pose {
+                        position: Vec3::new(0.0, 0.0, 1.0),
+                        orientation: dem::Quat::IDENTITY,
+                        velocity: Vec3::ZERO,
+                    }],
+                    spec.density,
+                    &g,
+                    &[],
+                    None,
+                )
+                .map_err(eng("time step"))?;
+                critical = critical.min(w.critical_time_step().0);
+            }
+            spec.time_step_fraction * critical
+        };
+        config.time_step = time_step;
+        say(format!("time step {time_step:.3e} s"), &mut log);
+        let mut world = build_world(
+            config,
+            prep_contact,
+            &shapes,
+            &[],
+            &[],
+            spec.density,
+            &g,
+            &walls,
+            None,
+        )
+        .map_err(eng("world"))?;
+        // deposition in lifts: particles lie flat (long axis along x, thin axis vertical, a small
+        // random yaw and tilt), shelf-packed row by row and layer by layer above the current top
+        let (hl, hw) = (0.5 * g.box_length, 0.5 * g.box_width);
+        let margin = 0.002 * spec.size_scale;
+        let mut placed = 0;
+        let mut lift = 0;
+        world.set_local_damping(0.0).map_err(eng("deposition"))?;
+        while placed < particles.len() {
+            let top = (0..placed)
+                .map(|b| world.position(b).z + world.body(b).radius)
+                .fold(0.0, f64::max);
+            let (mut cx, mut cy, mut cz) = (-hl, -hw, top + margin);
+            let (mut row_depth, mut layer_height): (f64, f64) = (0.0, 0.0);
+            let lift_start = placed;
+            while placed < particles.len() && cz - top < spec.lift_height {
+                let p = particles[placed];
+                let poly = &shapes[p.shape as usize].polyhedron;
+                let q = dem::Quat::from_axis_angle(Vec3::new(0.0, 0.0, 1.0), rng.range(-0.3, 0.3))
+                    .mul(dem::Quat::from_axis_angle(
+                        rng.unit_vector(),
+                        rng.range(0.0, 0.15),
+                    ))
+                    .mul(poly.input_rotation.conjugate());
+                let (mut lo, mut hi) = (Vec3::new(1e9, 1e9, 1e9), Vec3::new(-1e9, -1e9, -1e9));
+                for v in &poly.vertices {
+                    let w = q.mul(poly.input_rotation).rotate(*v) * p.size;
+                    lo = Vec3::new(lo.x.min(w.x), lo.y.min(w.y), lo.z.min(w.z));
+                    hi = Vec3::new(hi.x.max(w.x), hi.y.max(w.y), hi.z.max(w.z));
+                }
+                let ext = hi - lo;
+                if cx + ext.x + margin > hl {
+                    cx = -hl;
+                    cy += row_depth + margin;
+                    row_depth = 0.0;
+                }
+                if cy + ext.y + margin > hw {
+                    cy = -hw;
+                    cz += layer_height + margin;
+                    layer_height = 0.0;
+                    if cz - top >= spec.lift_height {
+                        break;
+                    }
+                }
+                let pos = Vec3::new(cx + margin - lo.x, cy + margin - lo.y, cz + margin - lo.z);
+                cx += ext.x + margin;
+                row_depth = row_depth.max(ext.y);
+                layer_height = layer_height.max(ext.z);
+                world
+                    .add_body(
+                        BodySpec::new(p.shape as usize, pos)
+                            .scale(p.size)
+                            .density(spec.density)
+                            .orientation(q)
+                            .velocity(Vec3::new(0.0, 0.0, -spec.launch_speed)),
+                    )
+                    .map_err(eng("deposition"))?;
+                placed += 1;
+            }
+            if placed == lift_start {
+                return Err(AssemblyError::Invalid(
+                    "deposition: a particle does not fit into the box".into(),
+                ));
+            }
+            lift += 1;
+            // fall from the lift height, then a short damped settle
+            let h = cz + layer_height - top;
+            let v0 = spec.launch_speed;
+            let fall = ((v0 * v0 + 2.0 * 9.81 * h).sqrt() - v0) / 9.81 + 0.05;
+            world
+                .run((fall / time_step).ceil() as u64)
+                .map_err(eng("deposition"))?;
+            world
+                .set_local_damping(spec.local_damping)
+                .map_err(eng("deposition"))?;
+            let (_, ke, ub) =
+                settle_until(&mut world, placed, spec, 0.1, 0.03).map_err(eng("deposition"))?;
+            world.set_local_damping(0.0).map_err(eng("deposition"))?;
+            say(
+                format!(
+                    "lift {lift}: {placed} particles, column {h:.3} m, t = {:.3} s, KE/particle {ke:.2e} J, unbalanced {ub:.3}, wall {:.1} s",
+                    world.time(),
+                    start.elapsed().as_secs_f64()
+                ),
+                &mut log,
+            );
+        }
+        // compaction: settle the low-friction packing fully
+        world
+            .set_local_damping(spec.local_damping)
+            .map_err(eng("compaction"))?;
+        let (_, ke, ub) = settle_until(&mut world, placed, spec, spec.max_settle_time, 0.05)
+            .map_err(eng("compaction"))?;
+        say(
+            format!(
+                "compaction (μ = {}): KE/particle {ke:.2e} J, unbalanced {ub:.3}",
+                spec.deposition_friction
+            ),
+            &mut log,
+        );
+        // shoulder shaping and the tie pocket: keep particles below the target surface
+        let tie_half = Vec3::new(0.5 * g.tie_length, 0.5 * g.tie_width, 0.5 * g.tie_height);
+        let tie_z = g.depth_below_tie + tie_half.z;
+        let poses = poses_of(&world, placed);
+        let mut keep_p = Vec::new();
+        let mut keep_q = Vec::new();
+        for (p, q) in particles.iter().zip(&poses) {
+            let x = q.position;
+            let r = p.size * shapes[p.shape as usize].polyhedron.bounding_radius;
+            let in_tie = x.x.abs() < tie_half.x + r
+                && x.y.abs() < tie_half.y + r
+                && x.z + r > g.depth_below_tie;
+            if x.z <= g.surface(x.x) && !in_tie {
+                keep_p.push(*p);
+                keep_q.push(*q);
+            }
+        }
+        let generated = particles.len();
+        particles = keep_p;
+        let n = particles.len();
+        say(
+            format!("shoulder shaping and tie pocket: {n} of {generated} particles kept"),
+            &mut log,
+        );
+        // seat the crosstie: dynamic, seating load, full friction
+        let tie_pose = Pose {
+            position: Vec3::new(0.0, 0.0, tie_z + 0.002),
+            orientation: dem::Quat::IDENTITY,
+            velocity: Vec3::ZERO,
+        };
+        let seat_contact = ContactParams {
+            damping_ratio: spec.preparation_damping,
+            ..spec.contact
+        };
+        world = build_world(
+            config,
+            seat_contact,
+            &shapes,
+            &particles,
+            &keep_q,
+            spec.density,
+            &g,
+            &walls,
+            Some(tie_pose),
+        )
+        .map_err(eng("seating"))?;
+        let tie = n;
+        world
+            .set_local_damping(spec.local_damping)
+            .map_err(eng("seating"))?;
+        let seat = |f: f64| {
+            let half = 0.5 * f;
+            [
+                dem::PointLoad {
+                    point: Vec3::new(-g.rail_seat, 0.0, tie_half.z),
+                    force: Vec3::new(0.0, 0.0, -half),
+                },
+                dem::PointLoad {
+                    point: Vec3::new(g.rail_seat, 0.0, tie_half.z),
+                    force: Vec3::new(0.0, 0.0, -half),
+                },
+            ]
+        };
+        world
+            .set_point_loads(tie, &seat(spec.seating_load))
+            .map_err(eng("seating"))?;
+        let (_, ke, ub) = settle_until(&mut world, n, spec, spec.max_settle_time, 0.05)
+            .map_err(eng("seating"))?;
+        say(
+            format!(
+                "seating under {:.0} N: tie bottom at z = {:.4} m, KE/particle {ke:.2e} J, unbalanced {ub:.3}",
+                spec.seating_load,
+                world.position(tie).z - tie_half.z
+            ),
+            &mut log,
+        );
+        // final settling under the tie's own weight with the dynamic contact law
+        world.set_point_loads(tie, &[]).map_err(eng("settling"))?;
+        world
+            .set_contact_table(ContactTable::uniform(1, spec.contact))
+            .map_err(eng("settling"))?;
+        let (settled, ke, ub) = settle_until(&mut world, n, spec, spec.max_settle_time, 0.05)
+            .map_err(eng("settling"))?;
+        say(
+            format!(
+                "settled = {settled}: KE/particle {ke:.2e} J (limit {:.0e}), unbalanced {ub:.4} (limit {}), tie bottom z = {:.4} m",
+                spec.kinetic_energy_per_particle,
+                spec.unbalanced_ratio,
+                world.position(tie).z - tie_half.z
+            ),
+            &mut log,
+        );
+        world.set_local_damping(0.0).map_err(eng("settling"))?;
+        let report = PrepReport {
+            particles: n,
+            generated,
+            wall_time: start.elapsed().as_secs_f64(),
+            simulated_time: world.time(),
+            steps: world.state().step,
+            time_step,
+            kinetic_energy_per_particle: ke,
+            unbalanced_ratio: ub,
+            settled,
+            log,
+        };
+        let mut state = world.clone_state();
+        state.time = 0.0;
+        state.step = 0;
+        Ok(Assembly {
+            version: FORMAT_VERSION,
+            spec: spec.clone(),
+            shapes,
+            particles,
+            walls,
+            time_step,
+            state,
+            report,
+        })
+    }
+
+    /// Index of the crosstie body.
+    pub fn tie(&self) -> usize {
+        self.particles.len()
+    }
+
+    /// Rebuilds the engine world in the stored state (local damping off, dynamic contact law).
+    pub fn world(&self) -> Result<World, AssemblyError> {
+        self.world_with(self.spec.contact, self.time_step)
+    }
+
+    /// Rebuilds the world with another contact law and time step (calibration). The stored
+    /// contact histories are kept; forces are re-evaluated at the stored configuration.
+    pub fn world_with(
+        &self,
+        contact: ContactParams,
+        time_step: f64,
+    ) -> Result<World, AssemblyError> {
+        let config = SimConfig {
+            time_step,
+            ..SimConfig::default()
+        };
+        let poses: Vec<Pose> = vec![
+            Pose {
+                position: Vec3::ZERO,
+                orientation: dem::Quat::IDENTITY,
+                velocity: Vec3::ZERO,
+            };
+            self.particles.len()
+        ];
+        let mut w = build_world(
+            config,
+            contact,
+            &self.shapes,
+            &self.particles,
+            &poses,
+            self.spec.density,
+            &self.spec.geometry,
+            &self.walls,
+            Some(poses[0]),
+        )
+        .map_err(eng("rebuild"))?;
+        w.restore(self.state.clone()).map_err(eng("restore"))?;
+        if contact != self.spec.contact || time_step != self.time_step {
+            // forces at the stored configuration with the new law (prepare() runs again)
+            w.set_contact_table(ContactTable::uniform(1, contact))
+                .map_err(eng("contact law"))?;
+            w.initialize().map_err(eng("contact law"))?;
+        }
+        Ok(w)
+    }
+
+    /// Writes the assembly: 16-byte magic, format version (u32 little endian), postcard body.
+    pub fn write(&self, path: &std::path::Path) -> Result<(), AssemblyError> {
+        let file_err = |m: String| AssemblyError::File {
+            path: path.display().to_string(),
+            message: m,
+        };
+        let body = postcard::to_stdvec(self).map_err(|e| file_err(e.to_string()))?;
+        let mut bytes = Vec::with_capacity(body.len() + 20);
+        bytes.extend_from_slice(MAGIC);
+        bytes.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+        bytes.extend_from_slice(&body);
+        if let Some(dir) = path.parent() {
+            if !dir.as_os_str().is_empty() {
+                std::fs::create_dir_all(dir).map_err(|e| file_err(e.to_string()))?;
+            }
+        }
+        std::fs::write(path, bytes).map_err(|e| file_err(e.to_string()))
+    }
+
+    /// Reads an assembly written by [`Assembly::write`]; refuses other files and versions.
+    pub fn read(path: &std::path::Path) -> Result<Assembly, AssemblyError> {
+        let file_err = |m: String| AssemblyError::File {
+            path: path.display().to_string(),
+            message: m,
+        };
+        let bytes = std::fs::read(path).map_err(|e| file_err(e.to_string()))?;
+        if bytes.len() < 20 || &bytes[..16] != MAGIC {
+            return Err(file_err(
+                "not an fmu-dem assembly file (magic missing)".into(),
+            ));
+        }
+        let v = u32::from_le_bytes([bytes[16], bytes[17], bytes[18], bytes[19]]);
+        if v != FORMAT_VERSION {
+            return Err(file_err(format!(
+                "assembly format version {v}, this build reads {FORMAT_VERSION}"
+            )));
+        }
+        postcard::from_bytes(&bytes[20..]).map_err(|e| file_err(format!("corrupt body: {e}")))
+    }
+
+    /// The assembly's own checks (porosity, overlaps, gradation, shapes, coordination).
+    pub fn checks(&self) -> Result<AssemblyChecks, AssemblyError> {
+        let w = self.world()?;
+        let g = &self.spec.geometry;
+        let n = self.particles.len();
+        // porosity in a control volume under the tie, away from walls and base
+        let r = 0.5 * 0.0635 * self.spec.size_scale;
+        let (x0, y0) = (0.5 * g.tie_length - r, 0.5 * g.box_width - r);
+        let (z0, z1) = (r, g.depth_below_tie - r);
+        let mut solid = 0.0;
+        for (b, p) in self.particles.iter().enumerate() {
+            let x = w.position(b);
+            if x.x.abs() < x0 && x.y.abs() < y0 && x.z > z0 && x.z < z1 {
+                solid += self.shapes[p.shape as usize].polyhedron.volume * p.size.powi(3);
+            }
+        }
+        let control = 4.0 * x0 * y0 * (z1 - z0);
+        let porosity = 1.0 - solid / control;
+        let mut max_overlap: f64 = 0.0;
+        let contacts = w.contacts();
+        for c in &contacts {
+            let s = match c.other {
+                dem::Counterpart::Body(j) if j < n => {
+                    self.particles[c.body].size.min(self.particles[j].size)
+                }
+                _ => self.particles.get(c.body).map_or(1.0, |p| p.size),
+            };
+            max_overlap = max_overlap.max(c.overlap / s);
+        }
+        let sizes: Vec<f64> = self.particles.iter().map(|p| p.size).collect();
+        let masses: Vec<f64> = (0..n).map(|b| w.body(b).mass).collect();
+        let gradation = Gradation::from_particles(&sizes, &masses).summary();
+        let ai: Vec<f64> = self
+            .particles
+            .iter()
+            .map(|p| self.shapes[p.shape as usize].indices.angularity)
+            .collect();
+        let fer: Vec<f64> = self
+            .particles
+            .iter()
+            .map(|p| self.shapes[p.shape as usize].indices.flat_elongated)
+            .collect();
+        Ok(AssemblyChecks {
+            particles: n,
+            porosity,
+            max_overlap_ratio: max_overlap,
+            gradation,
+            mean_angularity: ai.iter().sum::<f64>() / n.max(1) as f64,
+            mean_flat_elongated: fer.iter().sum::<f64>() / n.max(1) as f64,
+            max_flat_elongated: fer.iter().fold(0.0, |a: f64, &b| a.max(b)),
+            coordination: 2.0 * contacts.len() as f64 / n.max(1) as f64,
+        })
+    }
+}

@@ -1,0 +1,316 @@
+//! Calibration of the contact stiffness against the ballast support stiffness (seed paper
+//! Figure 3): half-sine rail-seat loads for several k_n (k_s = k_n/2), support stiffness =
+//! peak force / peak displacement, a linear fit, and the k_n that gives the target.
+//!
+//! ## The load pulse (ACELA at 177 km/h)
+//! Power-car axle ≈ 22.7 t (parameters.md §2) → wheel load P = 22.7e3 · 9.81 / 2 = 111.3 kN.
+//! Rail-seat share of a wheel load on a beam on elastic supports ≈ β a / 2 (parameters.md §4)
+//! with β = 1.153 m⁻¹ and a = 0.61 m: 0.352 → amplitude F ≈ 39.2 kN per rail seat.
+//! Influence length: the deflection line `e^{−βx}(cos βx + sin βx)` first vanishes at
+//! βx = 3π/4, L = 3π/(4β) = 2.04 m each side; the load at one seat lasts T = 2L/v =
+//! 4.09 m / 49.17 m/s = 0.083 s. Pulse: F_seat(t) = −F sin(π t / T), 0 ≤ t ≤ T.
+//!
+//! Support stiffness is per rail seat (half tie), like the lumped unit's `k_b` and the 120 MN/m
+//! of the seed's train–track model: K = max|F_seat| / max|u_tie|.
+//!
+//! For a reduced assembly (smaller box, larger particles) the pulse amplitude is scaled by the
+//! footprint area ratio, and the measured K is converted to a full-model estimate with the
+//! continuum similarity K ≈ E A / h, E ∝ k_n / d (d: particle size):
+//! K_full ≈ K · (A_full/A) · (h/h_full) · (d/d_full).
+
+use crate::assembly::{Assembly, AssemblyError, Geometry};
+use crate::sim::{Sim, SimOptions};
+use serde::{Deserialize, Serialize};
+use std::fmt::Write as _;
+use std::sync::Arc;
+
+/// A half-sine rail-seat load.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LoadPulse {
+    /// Peak force per rail seat (N, magnitude; applied downwards).
+    pub amplitude: f64,
+    /// Duration T (s).
+    pub duration: f64,
+}
+
+/// Wheel load of an ACELA power car (N): 22.7 t per axle / 2 (parameters.md §2).
+pub const ACELA_WHEEL_LOAD: f64 = 22.7e3 * 9.81 / 2.0;
+/// β of the beam on elastic supports (1/m), parameters.md §4.
+pub const BETA: f64 = 1.153;
+/// Crosstie spacing (m), seed paper.
+pub const TIE_SPACING: f64 = 0.61;
+/// Train speed (m/s), 177 km/h.
+pub const SPEED: f64 = 49.17;
+
+impl LoadPulse {
+    /// The ACELA pulse (module documentation), amplitude scaled by the tie footprint relative
+    /// to the seed model's tie (1 for the seed geometry).
+    pub fn acela(g: &Geometry) -> Self {
+        let seed = Geometry::seed();
+        let area_ratio = (g.tie_length * g.tie_width) / (seed.tie_length * seed.tie_width);
+        let influence = 3.0 * std::f64::consts::PI / (4.0 * BETA);
+        LoadPulse {
+            amplitude: ACELA_WHEEL_LOAD * BETA * TIE_SPACING / 2.0 * area_ratio,
+            duration: 2.0 * influence / SPEED,
+        }
+    }
+
+    /// Rail-seat force at time t (N, up positive).
+    pub fn force(&self, t: f64) -> f64 {
+        if (0.0..=self.duration).contains(&t) {
+            -self.amplitude * (std::f64::consts::PI * t / self.duration).sin()
+        } else {
+            0.0
+        }
+    }
+}
+
+/// One calibration run.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CalibrationPoint {
+    /// Normal contact stiffness (N/m).
+    pub k_n: f64,
+    /// Peak rail-seat force (N).
+    pub peak_force: f64,
+    /// Peak downward rail-seat displacement (m, magnitude).
+    pub peak_displacement: f64,
+    /// Support stiffness of this assembly per rail seat (N/m).
+    pub stiffness: f64,
+    /// Full-model estimate (N/m), see the module documentation.
+    pub stiffness_full: f64,
+}
+
+/// Calibration result.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Calibration {
+    /// Runs.
+    pub points: Vec<CalibrationPoint>,
+    /// Fit K_full = intercept + slope · k_n (N/m, −).
+    pub intercept: f64,
+    /// Slope of the fit (−).
+    pub slope: f64,
+    /// Coefficient of determination (−).
+    pub r_squared: f64,
+    /// Target support stiffness per rail seat (N/m).
+    pub target: f64,
+    /// k_n for the target (N/m).
+    pub k_for_target: f64,
+}
+
+/// Factor from this assembly's stiffness to the full-model estimate.
+pub fn similarity_factor(a: &Assembly) -> f64 {
+    let g = &a.spec.geometry;
+    let s = Geometry::seed();
+    (s.tie_length * s.tie_width) / (g.tie_length * g.tie_width)
+        * (g.depth_below_tie / s.depth_below_tie)
+        * a.spec.size_scale
+}
+
+/// Settles a simulation under its weight at the new stiffness, then applies the pulse and
+/// returns (peak |F_seat|, peak downward displacement).
+pub fn run_pulse(sim: &mut Sim, pulse: &LoadPulse) -> Result<(f64, f64), AssemblyError> {
+    sim.resettle(0.03, 0.7)?;
+    let h = 5e-4;
+    let n = ((1.3 * pulse.duration) / h).ceil() as usize;
+    let (mut fmax, mut umax): (f64, f64) = (0.0, 0.0);
+    for k in 0..n {
+        let t = k as f64 * h;
+        let f = pulse.force(t + 0.5 * h);
+        sim.advance(h, f, 0.0)?;
+        fmax = fmax.max(f.abs());
+        umax = umax.max(-sim.tie_displacement());
+    }
+    Ok((fmax, umax))
+}
+
+/// Runs the calibration for the stiffnesses `ks`.
+pub fn calibrate(
+    a: &Arc<Assembly>,
+    ks: &[f64],
+    target: f64,
+    pulse: &LoadPulse,
+    mut progress: impl FnMut(&str),
+) -> Result<Calibration, AssemblyError> {
+    let factor = similarity_factor(a);
+    let mut points = Vec::new();
+    for &k in ks {
+        let mut sim = Sim::new(
+            a.clone(),
+            SimOptions {
+                normal_stiffness: Some(k),
+                ..SimOptions::default()
+            },
+        )?;
+        let t0 = std::time::Instant::now();
+        let (f, u) = run_pulse(&mut sim, pulse)?;
+        let stiffness = f / u;
+        let p = CalibrationPoint {
+            k_n: k,
+            peak_force: f,
+            peak_displacement: u,
+            stiffness,
+            stiffness_full: stiffness * factor,
+        };
+        progress(&format!(
+            "k_n {k:.3e} N/m: peak {f:.1} N, {u:.4e} m, K {stiffness:.4e} N/m, full-model estimate {:.4e} N/m ({:.1} s wall)",
+            p.stiffness_full,
+            t0.elapsed().as_secs_f64()
+        ));
+        points.push(p);
+    }
+    let (intercept, slope, r_squared) = linear_fit(
+        &points.iter().map(|p| p.k_n).collect::<Vec<_>>(),
+        &points.iter().map(|p| p.stiffness_full).collect::<Vec<_>>(),
+    );
+    Ok(Calibration {
+        points,
+        intercept,
+        slope,
+        r_squared,
+        target,
+        k_for_target: (target - intercept) / slope,
+    })
+}
+
+/// Least-squares line y = a + b x; returns (a, b, r²).
+pub fn linear_fit(x: &[f64], y: &[f64]) -> (f64, f64, f64) {
+    let n = x.len() as f64;
+    let mx = x.iter().sum::<f64>() / n;
+    let my = y.iter().sum::<f64>() / n;
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let sxx: f64 = x.iter().map(|a| (a - mx).powi(2)).sum();
+    let syy: f64 = y.iter().map(|b| (b - my).powi(2)).sum();
+    let b = if sxx > 0.0 { sxy / sxx } else { 0.0 };
+    let a = my - b * mx;
+    let r2 = if syy > 0.0 && sxx > 0.0 {
+        sxy * sxy / (sxx * syy)
+    } else {
+        1.0
+    };
+    (a, b, r2)
+}
+
+/// CSV of the runs.
+pub fn csv(c: &Calibration) -> String {
+    let mut s = String::from(
+        "k_n_N_per_m,k_s_N_per_m,peak_force_N,peak_displacement_m,stiffness_N_per_m,stiffness_full_estimate_N_per_m\n",
+    );
+    for p in &c.points {
+        let _ = writeln!(
+            s,
+            "{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}",
+            p.k_n,
+            0.5 * p.k_n,
+            p.peak_force,
+            p.peak_displacement,
+            p.stiffness,
+            p.stiffness_full
+        );
+    }
+    s
+}
+
+/// SVG plot: support stiffness (full-model estimate) vs k_n, fit line, target line, chosen k_n.
+pub fn svg(c: &Calibration) -> String {
+    let (w, h, m) = (640.0, 420.0, 60.0);
+    let xmax = c
+        .points
+        .iter()
+        .map(|p| p.k_n)
+        .fold(c.k_for_target.max(0.0), f64::max)
+        * 1.15;
+    let ymax = c
+        .points
+        .iter()
+        .map(|p| p.stiffness_full)
+        .fold(c.target, f64::max)
+        * 1.15;
+    let px = |x: f64| m + (w - 2.0 * m) * x / xmax;
+    let py = |y: f64| h - m - (h - 2.0 * m) * y / ymax;
+    let mut s = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+    );
+    let _ = writeln!(
+        s,
+        "<line x1=\"{m}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"black\"/>",
+        h - m,
+        w - m,
+        h - m
+    );
+    let _ = writeln!(
+        s,
+        "<line x1=\"{m}\" y1=\"{m}\" x2=\"{m}\" y2=\"{}\" stroke=\"black\"/>",
+        h - m
+    );
+    for k in 0..=5 {
+        let x = xmax * k as f64 / 5.0;
+        let y = ymax * k as f64 / 5.0;
+        let _ = writeln!(
+            s,
+            "<text x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\">{:.1}</text>",
+            px(x),
+            h - m + 18.0,
+            x / 1e6
+        );
+        let _ = writeln!(
+            s,
+            "<text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{:.0}</text>",
+            m - 6.0,
+            py(y) + 4.0,
+            y / 1e6
+        );
+    }
+    let _ = writeln!(s, "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">normal contact stiffness k_n (MN/m), k_s = k_n/2</text>", w / 2.0, h - 15.0);
+    let _ = writeln!(s, "<text x=\"15\" y=\"{}\" transform=\"rotate(-90 15 {})\" text-anchor=\"middle\">support stiffness per rail seat (MN/m)</text>", h / 2.0, h / 2.0);
+    let _ = writeln!(s, "<line x1=\"{m}\" y1=\"{:.1}\" x2=\"{}\" y2=\"{:.1}\" stroke=\"gray\" stroke-dasharray=\"6 4\"/>", py(c.target), w - m, py(c.target));
+    let _ = writeln!(s, "<line x1=\"{:.1}\" y1=\"{m}\" x2=\"{:.1}\" y2=\"{}\" stroke=\"gray\" stroke-dasharray=\"6 4\"/>", px(c.k_for_target), px(c.k_for_target), h - m);
+    let _ = writeln!(
+        s,
+        "<line x1=\"{:.1}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" stroke=\"steelblue\"/>",
+        px(0.0),
+        py(c.intercept.max(0.0)),
+        px(xmax),
+        py(c.intercept + c.slope * xmax)
+    );
+    for p in &c.points {
+        let _ = writeln!(
+            s,
+            "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"4\" fill=\"crimson\"/>",
+            px(p.k_n),
+            py(p.stiffness_full)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "<text x=\"{}\" y=\"{}\">K = {:.3e} + {:.2} k_n (r² = {:.3}); target {:.0} MN/m at k_n = {:.2} MN/m</text>",
+        m + 10.0,
+        m - 20.0,
+        c.intercept,
+        c.slope,
+        c.r_squared,
+        c.target / 1e6,
+        c.k_for_target / 1e6
+    );
+    s.push_str("</svg>\n");
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn acela_pulse_of_the_seed_geometry() {
+        let p = LoadPulse::acela(&Geometry::seed());
+        assert!((p.amplitude - 39_170.0).abs() < 100.0, "{}", p.amplitude);
+        assert!((p.duration - 0.0831).abs() < 1e-3, "{}", p.duration);
+        assert_eq!(p.force(-1.0), 0.0);
+        assert!((p.force(0.5 * p.duration) + p.amplitude).abs() < 1e-9);
+    }
+
+    #[test]
+    fn linear_fit_recovers_a_line() {
+        let (a, b, r2) = linear_fit(&[1.0, 2.0, 4.0], &[3.0, 5.0, 9.0]);
+        assert!((a - 1.0).abs() < 1e-12 && (b - 2.0).abs() < 1e-12 && (r2 - 1.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,492 @@
+//! The crosstie–ballast simulation behind the FMU, free of FMI: rail-seat loads in, crosstie
+//! motion and ballast reaction out, probes on request, cheap rollback.
+//!
+//! The rail-seat force `F_seat` (N, up positive, per rail seat) acts at both rail seats,
+//! x = ±`rail_seat` on the top face of the crosstie, on top of the tie's weight, which is already
+//! in equilibrium with the ballast at t = 0. Outputs are measured from that settled state.
+//!
+//! Rollback: the engine world is rebuilt only when needed. `Clone` copies the static assembly by
+//! reference (`Arc`) and the time-varying engine `State` by value, and leaves the world unbuilt;
+//! `clone_from` into a live simulation restores the state into its existing world (no rebuild).
+
+use crate::assembly::{Assembly, AssemblyError};
+use crate::probes::{self, FabricSpec};
+use dem::{ContactParams, PointLoad, State, Vec3, World};
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+
+/// Time-varying data besides the engine state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Clock {
+    /// Rail-seat force used in the last force evaluation (N, per seat, up positive).
+    pub applied: f64,
+    /// Next fabric output time index.
+    pub next_fabric: usize,
+    /// Next VTK output time index.
+    pub next_vtk: usize,
+}
+
+/// Options of a simulation (probes and overrides).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SimOptions {
+    /// Normal contact stiffness override (N/m, k_s = k_n/2); `None` keeps the assembly's.
+    pub normal_stiffness: Option<f64>,
+    /// Time step override (s).
+    pub time_step: Option<f64>,
+    /// Particles whose vertical acceleration is reported (default: Figure 13's two).
+    pub probe_particles: [Option<usize>; 2],
+    /// Contact-normal fabric output.
+    pub fabric: Option<FabricSpec>,
+    /// Times of VTK snapshots (s).
+    pub vtk_times: Vec<f64>,
+    /// Folder for probe files.
+    pub output_dir: String,
+}
+
+/// The crosstie–ballast simulation.
+pub struct Sim {
+    assembly: Arc<Assembly>,
+    options: SimOptions,
+    contact: ContactParams,
+    time_step: f64,
+    world: Option<World>,
+    pending: Option<State>,
+    clock: Clock,
+    /// Rail-seat points (tie input frame, m) and their settled heights (m).
+    seats: [Vec3; 2],
+    seat_z0: f64,
+    /// Vertical contact force on the tie in the settled state (N).
+    reaction0: f64,
+    probes: [usize; 2],
+}
+
+impl Sim {
+    /// A simulation of `assembly` with `options`, in its settled state at t = 0.
+    pub fn new(assembly: Arc<Assembly>, options: SimOptions) -> Result<Sim, AssemblyError> {
+        let mut contact = assembly.spec.contact;
+        let mut time_step = options.time_step.unwrap_or(assembly.time_step);
+        if let Some(k) = options.normal_stiffness {
+            if !(k > 0.0 && k.is_finite()) {
+                return Err(AssemblyError::Invalid(format!("k_n = {k} must be > 0")));
+            }
+            // keep ω Δt fixed when the stiffness changes: Δt ∝ 1/√k_n
+            if options.time_step.is_none() {
+                time_step *= (contact.normal_stiffness / k).sqrt().min(1.0);
+            }
+            contact.normal_stiffness = k;
+            contact.shear_stiffness = 0.5 * k;
+        }
+        let world = assembly.world_with(contact, time_step)?;
+        let g = assembly.spec.geometry;
+        let seats = [
+            Vec3::new(-g.rail_seat, 0.0, 0.5 * g.tie_height),
+            Vec3::new(g.rail_seat, 0.0, 0.5 * g.tie_height),
+        ];
+        let tie = assembly.tie();
+        let defaults = probes::figure13_particles(&assembly, &world);
+        let probes = [
+            options.probe_particles[0].unwrap_or(defaults[0]),
+            options.probe_particles[1].unwrap_or(defaults[1]),
+        ];
+        for p in probes {
+            if p >= assembly.particles.len() {
+                return Err(AssemblyError::Invalid(format!(
+                    "probe particle {p} does not exist ({} particles)",
+                    assembly.particles.len()
+                )));
+            }
+        }
+        let mut sim = Sim {
+            options,
+            contact,
+            time_step,
+            world: None,
+            pending: None,
+            clock: Clock {
+                applied: 0.0,
+                next_fabric: 0,
+                next_vtk: 0,
+            },
+            seats,
+            seat_z0: 0.0,
+            reaction0: world.contact_force(tie).z,
+            probes,
+            assembly,
+        };
+        sim.world = Some(world);
+        sim.seat_z0 = sim.seat_height();
+        Ok(sim)
+    }
+
+    fn world(&mut self) -> Result<&mut World, AssemblyError> {
+        if self.world.is_none() {
+            let mut w = self.assembly.world_with(self.contact, self.time_step)?;
+            if let Some(s) = self.pending.take() {
+                w.restore(s).map_err(|source| AssemblyError::Engine {
+                    phase: "restore",
+                    source,
+                })?;
+            }
+            self.world = Some(w);
+            let f = self.clock.applied;
+            if f != 0.0 {
+                self.set_seat_force(f)?;
+            }
+        }
+        Ok(self.world.as_mut().expect("built above"))
+    }
+
+    fn world_ref(&self) -> &World {
+        self.world
+            .as_ref()
+            .expect("world is built before outputs are read")
+    }
+
+    /// Builds the world if it is not built (after a clone or deserialisation).
+    pub fn ensure_built(&mut self) -> Result<(), AssemblyError> {
+        self.world().map(|_| ())
+    }
+
+    fn seat_height(&self) -> f64 {
+        let w = self.world_ref();
+        let t = self.assembly.tie();
+        let q = w.orientation(t);
+        let x = w.position(t);
+        0.5 * (q.rotate(self.seats[0]).z + q.rotate(self.seats[1]).z) + x.z
+    }
+
+    /// The assembly.
+    pub fn assembly(&self) -> &Assembly {
+        &self.assembly
+    }
+
+    /// Engine time step (s).
+    pub fn time_step(&self) -> f64 {
+        self.time_step
+    }
+
+    /// Probe particle indices.
+    pub fn probe_particles(&self) -> [usize; 2] {
+        self.probes
+    }
+
+    fn set_seat_force(&mut self, f: f64) -> Result<(), AssemblyError> {
+        let seats = self.seats;
+        let tie = self.assembly.tie();
+        let w = self.world()?;
+        let loads = [
+            PointLoad {
+                point: seats[0],
+                force: Vec3::new(0.0, 0.0, f),
+            },
+            PointLoad {
+                point: seats[1],
+                force: Vec3::new(0.0, 0.0, f),
+            },
+        ];
+        w.set_point_loads(tie, &loads)
+            .map_err(|source| AssemblyError::Engine {
+                phase: "rail-seat load",
+                source,
+            })
+    }
+
+    /// Advances by `h` s with the rail-seat force `f0 + slope·(t − t0)` (N per seat).
+    /// `h` is split into `ceil(h/Δt)` equal engine steps.
+    pub fn advance(&mut self, h: f64, f0: f64, slope: f64) -> Result<(), AssemblyError> {
+        let dt = self.time_step;
+        let n = ((h / dt) * (1.0 - 1e-12)).ceil().max(1.0) as u64;
+        let sub = h / n as f64;
+        {
+            let w = self.world()?;
+            if w.config().time_step != sub {
+                w.set_time_step(sub)
+                    .map_err(|source| AssemblyError::Engine {
+                        phase: "time step",
+                        source,
+                    })?;
+            }
+        }
+        let t_start = self.world_ref().time();
+        if slope == 0.0 {
+            if self.clock.applied != f0 {
+                self.set_seat_force(f0)?;
+            }
+            self.run_with_probes(n, t_start)?;
+            self.clock.applied = f0;
+        } else {
+            for k in 0..n {
+                // force at the middle of the engine step
+                let f = f0 + slope * (k as f64 + 0.5) * sub;
+                self.set_seat_force(f)?;
+                self.clock.applied = f;
+                self.run_with_probes(1, t_start)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Runs `n` steps, stopping at requested probe output times.
+    fn run_with_probes(&mut self, n: u64, _t_start: f64) -> Result<(), AssemblyError> {
+        let mut left = n;
+        while left > 0 {
+            let dt = self.world_ref().config().time_step;
+            let t = self.world_ref().time();
+            let next = self.next_output_time();
+            let k = match next {
+                Some(tn) if tn > t => (((tn - t) / dt - 1e-9).ceil() as u64).clamp(1, left),
+                Some(_) => 1,
+                None => left,
+            };
+            self.world()?
+                .run(k)
+                .map_err(|source| AssemblyError::Engine {
+                    phase: "dynamic step",
+                    source,
+                })?;
+            left -= k;
+            self.write_due_outputs()?;
+        }
+        Ok(())
+    }
+
+    fn next_output_time(&self) -> Option<f64> {
+        let f = self
+            .options
+            .fabric
+            .as_ref()
+            .and_then(|f| f.times.get(self.clock.next_fabric).copied());
+        let v = self.options.vtk_times.get(self.clock.next_vtk).copied();
+        match (f, v) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        }
+    }
+
+    fn write_due_outputs(&mut self) -> Result<(), AssemblyError> {
+        let t = self.world_ref().time();
+        let dt = self.world_ref().config().time_step;
+        let dir = std::path::PathBuf::from(&self.options.output_dir);
+        if let Some(f) = self.options.fabric.clone() {
+            while let Some(&tf) = f.times.get(self.clock.next_fabric) {
+                if tf > t + 0.5 * dt {
+                    break;
+                }
+                let path = dir.join(format!("fabric_t{t:.5}.csv"));
+                probes::write_fabric(&path, self.world_ref(), &f, t)?;
+                self.clock.next_fabric += 1;
+            }
+        }
+        while let Some(&tv) = self.options.vtk_times.get(self.clock.next_vtk) {
+            if tv > t + 0.5 * dt {
+                break;
+            }
+            let path = dir.join(format!("dem_t{t:.5}.vtk"));
+            probes::write_vtk(&path, self.world_ref(), self.assembly.tie())?;
+            self.clock.next_vtk += 1;
+        }
+        Ok(())
+    }
+
+    /// Settles again under the tie's weight for `duration` s with Cundall local damping `alpha`
+    /// (after a change of the contact law), then takes the result as the new reference state.
+    pub fn resettle(&mut self, duration: f64, alpha: f64) -> Result<(), AssemblyError> {
+        let e = |source| AssemblyError::Engine {
+            phase: "resettle",
+            source,
+        };
+        self.set_seat_force(0.0)?;
+        self.clock.applied = 0.0;
+        let dt = self.time_step;
+        let w = self.world()?;
+        w.set_time_step(dt).map_err(e)?;
+        w.set_local_damping(alpha).map_err(e)?;
+        w.run((duration / dt).ceil() as u64).map_err(e)?;
+        w.set_local_damping(0.0).map_err(e)?;
+        self.seat_z0 = self.seat_height();
+        self.reaction0 = self.reaction();
+        Ok(())
+    }
+
+    /// Holds the rail-seat force `f_seat` (N per seat) for `duration` s with local damping
+    /// `alpha` (static loading: the tie comes to rest under the load); references are kept.
+    pub fn settle_under(
+        &mut self,
+        f_seat: f64,
+        duration: f64,
+        alpha: f64,
+    ) -> Result<(), AssemblyError> {
+        let e = |source| AssemblyError::Engine {
+            phase: "settle under load",
+            source,
+        };
+        self.set_seat_force(f_seat)?;
+        self.clock.applied = f_seat;
+        let dt = self.time_step;
+        let w = self.world()?;
+        w.set_time_step(dt).map_err(e)?;
+        w.set_local_damping(alpha).map_err(e)?;
+        w.run((duration / dt).ceil() as u64).map_err(e)?;
+        w.set_local_damping(0.0).map_err(e)?;
+        Ok(())
+    }
+
+    /// Rail-seat displacement from the settled state (m, up positive; mean of both seats).
+    pub fn tie_displacement(&self) -> f64 {
+        self.seat_height() - self.seat_z0
+    }
+
+    /// Rail-seat velocity (m/s, up positive; mean of both seats).
+    pub fn tie_velocity(&self) -> f64 {
+        let w = self.world_ref();
+        let t = self.assembly.tie();
+        let q = w.orientation(t);
+        let v = w.velocity(t);
+        let om = w.angular_velocity(t);
+        let vs = |p: Vec3| (v + om.cross(q.rotate(p))).z;
+        0.5 * (vs(self.seats[0]) + vs(self.seats[1]))
+    }
+
+    /// Crosstie acceleration (m/s², up positive) for the rail-seat force `f_seat` (N per seat):
+    /// `(F_total − 2 F_applied + 2 F_seat)/M`, F_total the last force evaluation (centroid).
+    pub fn tie_acceleration(&self, f_seat: f64) -> f64 {
+        let w = self.world_ref();
+        let t = self.assembly.tie();
+        let f = w.state().force[t].z;
+        (f + 2.0 * (f_seat - self.clock.applied)) / w.body(t).mass
+    }
+
+    /// Vertical force of the ballast on the crosstie (N, up positive), weight included.
+    pub fn reaction(&self) -> f64 {
+        self.world_ref().contact_force(self.assembly.tie()).z
+    }
+
+    /// Change of the ballast reaction per rail seat since the settled state (N, up positive);
+    /// at rest under F_seat it equals −F_seat.
+    pub fn ballast_force_per_seat(&self) -> f64 {
+        0.5 * (self.reaction() - self.reaction0)
+    }
+
+    /// Vertical acceleration of probe particle `k` (0 or 1), m/s².
+    pub fn particle_acceleration(&self, k: usize) -> f64 {
+        let w = self.world_ref();
+        let b = self.probes[k];
+        w.state().force[b].z / w.body(b).mass
+    }
+
+    /// Simulated time since the settled state (s).
+    pub fn time(&self) -> f64 {
+        self.world.as_ref().map_or_else(
+            || self.pending.as_ref().map_or(0.0, |s| s.time),
+            |w| w.time(),
+        )
+    }
+
+    /// The engine world (built on demand).
+    pub fn engine(&mut self) -> Result<&mut World, AssemblyError> {
+        self.world()
+    }
+
+    fn current_state(&self) -> State {
+        match (&self.world, &self.pending) {
+            (Some(w), _) => w.clone_state(),
+            (None, Some(s)) => s.clone(),
+            (None, None) => self.assembly.state.clone(),
+        }
+    }
+}
+
+impl Clone for Sim {
+    fn clone(&self) -> Self {
+        Sim {
+            assembly: Arc::clone(&self.assembly),
+            options: self.options.clone(),
+            contact: self.contact,
+            time_step: self.time_step,
+            world: None,
+            pending: Some(self.current_state()),
+            clock: self.clock.clone(),
+            seats: self.seats,
+            seat_z0: self.seat_z0,
+            reaction0: self.reaction0,
+            probes: self.probes,
+        }
+    }
+
+    fn clone_from(&mut self, src: &Self) {
+        let same = Arc::ptr_eq(&self.assembly, &src.assembly)
+            && self.contact == src.contact
+            && self.time_step == src.time_step;
+        match (&mut self.world, same) {
+            (Some(w), true) => {
+                let st = match (&src.world, &src.pending) {
+                    (Some(sw), _) => sw.clone_state(),
+                    (None, Some(s)) => s.clone(),
+                    (None, None) => src.assembly.state.clone(),
+                };
+                if w.restore(st).is_err() {
+                    *self = src.clone();
+                    return;
+                }
+                // point loads are configuration, not state: re-apply the source's
+                self.clock = src.clock.clone();
+                self.options.clone_from(&src.options);
+                let f = self.clock.applied;
+                let _ = self.set_seat_force(f);
+            }
+            _ => *self = src.clone(),
+        }
+    }
+}
+
+/// Serialised form: the whole assembly, the options and the current state.
+#[derive(Serialize, Deserialize)]
+struct SimData {
+    assembly: Assembly,
+    options: SimOptions,
+    contact: ContactParams,
+    time_step: f64,
+    state: State,
+    clock: Clock,
+    seats: [Vec3; 2],
+    seat_z0: f64,
+    reaction0: f64,
+    probes: [usize; 2],
+}
+
+impl Serialize for Sim {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        SimData {
+            assembly: (*self.assembly).clone(),
+            options: self.options.clone(),
+            contact: self.contact,
+            time_step: self.time_step,
+            state: self.current_state(),
+            clock: self.clock.clone(),
+            seats: self.seats,
+            seat_z0: self.seat_z0,
+            reaction0: self.reaction0,
+            probes: self.probes,
+        }
+        .serialize(s)
+    }
+}
+
+impl<'de> Deserialize<'de> for Sim {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let x = SimData::deserialize(d)?;
+        Ok(Sim {
+            assembly: Arc::new(x.assembly),
+            options: x.options,
+            contact: x.contact,
+            time_step: x.time_step,
+            world: None,
+            pending: Some(x.state),
+            clock: x.clock,
+            seats: x.seats,
+            seat_z0: x.seat_z0,
+            reaction0: x.reaction0,
+            probes: x.probes,
+        })
+    }
+}

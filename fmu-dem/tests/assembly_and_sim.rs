@@ -1,0 +1,121 @@
+//! Whole-unit checks on the shipped small assembly (`resources/default.bin`, rebuilt with
+//! `cargo run --release -p fmu-dem --bin ballast -- prepare --preset small --out fmu-dem/resources/default.bin`).
+
+use dem_unit::assembly::Assembly;
+use dem_unit::gradation::Gradation;
+use dem_unit::sim::{Sim, SimOptions};
+use std::path::Path;
+use std::sync::Arc;
+
+fn assembly() -> Arc<Assembly> {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("resources/default.bin");
+    Arc::new(Assembly::read(&p).unwrap_or_else(|e| panic!("{e} (prepare it, see the module doc)")))
+}
+
+#[test]
+fn shipped_assembly_passes_its_own_checks() {
+    let a = assembly();
+    let c = a.checks().unwrap();
+    println!("{c:#?}\n{:#?}", a.report);
+    assert_eq!(c.particles, a.particles.len());
+    assert!(c.particles >= 250, "{} particles", c.particles);
+    assert!(a.report.settled, "preparation did not reach the thresholds");
+    assert!(
+        (0.30..=0.50).contains(&c.porosity),
+        "porosity {}",
+        c.porosity
+    );
+    assert!(
+        c.max_overlap_ratio < 0.02,
+        "overlap {} of the size",
+        c.max_overlap_ratio
+    );
+    // gradation of the (scaled) AREMA No. 24 target; a few hundred particles → loose bounds
+    let t = Gradation::arema24().summary();
+    let s = a.spec.size_scale;
+    let g = c.gradation;
+    assert!(
+        (g.d50 / (t.d50 * s) - 1.0).abs() < 0.10,
+        "D50 {} vs {}",
+        g.d50,
+        t.d50 * s
+    );
+    assert!((g.cu - t.cu).abs() < 0.30, "Cu {}", g.cu);
+    assert!((g.cc - t.cc).abs() < 0.30, "Cc {}", g.cc);
+    assert!(g.d_min >= 0.0254 * s * (1.0 - 1e-9) && g.d_max <= 0.0635 * s * (1.0 + 1e-9));
+}
+
+#[test]
+fn assembly_file_round_trips_and_refuses_foreign_files() {
+    let a = assembly();
+    let dir = std::env::temp_dir().join(format!("fmu-dem-test-{}", std::process::id()));
+    let p = dir.join("a.bin");
+    a.write(&p).unwrap();
+    let b = Assembly::read(&p).unwrap();
+    assert!(*a == b);
+    std::fs::write(&p, b"not an assembly at all").unwrap();
+    let e = Assembly::read(&p).unwrap_err().to_string();
+    assert!(e.contains("magic"), "{e}");
+    let e = Assembly::read(&dir.join("missing.bin"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("missing.bin"), "{e}");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+fn outputs(s: &Sim, f: f64) -> [u64; 5] {
+    [
+        s.tie_displacement().to_bits(),
+        s.tie_velocity().to_bits(),
+        s.tie_acceleration(f).to_bits(),
+        s.reaction().to_bits(),
+        s.particle_acceleration(0).to_bits(),
+    ]
+}
+
+#[test]
+fn rollback_restores_bit_for_bit() {
+    let a = assembly();
+    let mut s = Sim::new(a, SimOptions::default()).unwrap();
+    s.advance(2e-3, -500.0, 0.0).unwrap();
+    let saved = s.clone();
+    s.advance(1e-3, -1500.0, -1e5).unwrap();
+    let first = outputs(&s, -1600.0);
+    // restore in place (the FMU's fmi2SetFMUstate path) and repeat
+    s.clone_from(&saved);
+    s.advance(1e-3, -1500.0, -1e5).unwrap();
+    assert_eq!(outputs(&s, -1600.0), first);
+    // through serialisation (fmi2SerializeFMUstate) and a rebuilt world
+    let bytes = postcard::to_stdvec(&saved).unwrap();
+    let mut r: Sim = postcard::from_bytes(&bytes).unwrap();
+    r.ensure_built().unwrap();
+    r.advance(1e-3, -1500.0, -1e5).unwrap();
+    assert_eq!(outputs(&r, -1600.0), first);
+}
+
+#[test]
+fn static_load_reaction_equals_load_plus_weight() {
+    let a = assembly();
+    let mut s = Sim::new(a.clone(), SimOptions::default()).unwrap();
+    let w = s.reaction();
+    let tie_weight = a.spec.geometry.tie_mass * 9.81;
+    assert!(
+        (w / tie_weight - 1.0).abs() < 0.01,
+        "settled reaction {w} vs weight {tie_weight}"
+    );
+    let f = -2000.0;
+    s.settle_under(f, 0.06, 0.7).unwrap();
+    let r = s.reaction();
+    let expected = tie_weight - 2.0 * f;
+    println!(
+        "reaction {r:.2} N, expected {expected:.2} N, u = {:.4e} m, K_static = {:.4e} N/m per seat",
+        s.tie_displacement(),
+        f / s.tie_displacement()
+    );
+    assert!(
+        (r / expected - 1.0).abs() < 0.01,
+        "reaction {r} vs {expected}"
+    );
+    assert!((s.ballast_force_per_seat() + f).abs() < 0.01 * f.abs() + 0.01 * tie_weight);
+    assert!(s.tie_displacement() < 0.0);
+}
