@@ -7,10 +7,12 @@
 //! unit `n`; for convex polyhedra the minimum is attained on a facet normal of the Minkowski
 //! difference A ⊖ B: a face normal of A, a face normal of B, or `e_A × e_B` for an edge pair whose
 //! Gauss-map arcs cross (a *Minkowski face*, Gregorius 2013). We search exactly these axes:
-//! - a new pair, or a pair that was apart and is no longer separated along its cached axis:
-//!   all faces of both bodies and all edge pairs passing the Minkowski-face test;
-//! - a touching pair: only features at the vertices near the support planes of the cached normal
-//!   (within `ε = 0.05 r_bound + δ`), which contain every feature reachable in one step;
+//! - a new pair: all faces of both bodies and all edge pairs passing the Minkowski-face test;
+//! - a pair that was apart and is no longer separated along its cached axis: the local search
+//!   below; if it finds no separating axis, the exhaustive search decides (contact birth);
+//! - a touching pair: the cached feature plus the faces (edges) whose vertices (ends) all lie
+//!   within `ε = 0.02 r_bound + δ` of the support planes of the cached normal — every feature
+//!   that can become a support feature within one step;
 //! - a separated pair whose cached axis still separates (`δ < 0`): nothing else (one support
 //!   evaluation per body).
 //!
@@ -168,12 +170,7 @@ pub fn polyhedron_plane(
 /// Distance along `nw` from the plane to the lowest point of a polyhedron (m; negative inside).
 pub fn polyhedron_plane_gap(poly: &ConvexPolyhedron, pose: &Pose, p: Vec3, nw: Vec3) -> f64 {
     let nl = pose.r.tr_mul_vec(nw) * pose.s;
-    let min = poly
-        .vertices
-        .iter()
-        .map(|v| nl.dot(*v))
-        .fold(f64::INFINITY, f64::min);
-    (pose.x - p).dot(nw) + min
+    (pose.x - p).dot(nw) + min_dot(&poly.vertices, nl)
 }
 
 /// Polyhedron–sphere contact, normal from the polyhedron to the sphere.
@@ -268,25 +265,53 @@ pub fn polyhedron_sphere(
     })
 }
 
+/// `max_k n·v_k` with four independent accumulators (breaks the max dependency chain).
+#[inline]
+fn max_dot(vs: &[Vec3], n: Vec3) -> f64 {
+    let mut m = [f64::NEG_INFINITY; 4];
+    let chunks = vs.chunks_exact(4);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for k in 0..4 {
+            let d = n.dot(c[k]);
+            m[k] = if d > m[k] { d } else { m[k] };
+        }
+    }
+    for v in rest {
+        let d = n.dot(*v);
+        m[0] = if d > m[0] { d } else { m[0] };
+    }
+    let a = if m[1] > m[0] { m[1] } else { m[0] };
+    let b = if m[3] > m[2] { m[3] } else { m[2] };
+    if b > a {
+        b
+    } else {
+        a
+    }
+}
+
+/// `min_k n·v_k`, see `max_dot`.
+#[inline]
+fn min_dot(vs: &[Vec3], n: Vec3) -> f64 {
+    -max_dot(vs, -n)
+}
+
 #[inline]
 fn support_max(poly: &ConvexPolyhedron, pose: &Pose, n: Vec3) -> f64 {
     let nl = pose.r.tr_mul_vec(n);
-    let mut m = f64::NEG_INFINITY;
-    for v in &poly.vertices {
-        m = m.max(nl.dot(*v));
-    }
-    n.dot(pose.x) + pose.s * m
+    n.dot(pose.x) + pose.s * max_dot(&poly.vertices, nl)
 }
 
 #[inline]
 fn support_min(poly: &ConvexPolyhedron, pose: &Pose, n: Vec3) -> f64 {
     let nl = pose.r.tr_mul_vec(n);
-    let mut m = f64::INFINITY;
-    for v in &poly.vertices {
-        m = m.min(nl.dot(*v));
-    }
-    n.dot(pose.x) + pose.s * m
+    n.dot(pose.x) + pose.s * min_dot(&poly.vertices, nl)
 }
+
+/// Vertices within `LOCAL_SEARCH_EPS · r_bound + δ` of a support plane of the cached normal
+/// seed the local search of a touching pair. A body turning by θ per step moves its support
+/// values by at most θ·2r_bound, so 0.02 covers 1e-2 rad per step (1000 rad/s at Δt = 1e-5 s).
+pub const LOCAL_SEARCH_EPS: f64 = 0.02;
 
 /// Small fixed bitset (up to 256 members) for candidate features; no allocation.
 #[derive(Clone, Copy, Default)]
@@ -470,8 +495,25 @@ pub fn polyhedron_polyhedron(
     let mut fa = FaceNormals::new(a, pa);
     let mut fb = FaceNormals::new(b, pb);
     let mut best = Best::new();
-    if have_axis && cache.touching {
-        local_search(a, pa, &mut fa, b, pb, &mut fb, cache.normal, &mut best);
+    if have_axis {
+        local_search(
+            a,
+            pa,
+            &mut fa,
+            b,
+            pb,
+            &mut fb,
+            cache.normal,
+            cache.feature,
+            &mut best,
+        );
+        // A pair that was apart is confirmed touching only by the exhaustive search (contact
+        // birth); a separating axis found locally is proof enough of separation.
+        if !cache.touching && !(best.overlap < 0.0) {
+            best = Best::new();
+            full_search(a, pa, &mut fa, b, pb, &mut fb, &mut best);
+            if best.overlap > 0.0 {}
+        }
     } else {
         full_search(a, pa, &mut fa, b, pb, &mut fb, &mut best);
     }
@@ -530,6 +572,10 @@ fn full_search(
     }
 }
 
+/// Candidate features near the support planes of the cached normal `n0`: a face is a
+/// candidate when all its vertices are within ε of the support plane, an edge when both its
+/// ends are (a support feature along a nearby direction must be); the cached feature itself
+/// is always re-evaluated, so the search tracks the current minimum continuously.
 #[allow(clippy::too_many_arguments)]
 fn local_search(
     a: &ConvexPolyhedron,
@@ -539,83 +585,102 @@ fn local_search(
     pb: &Pose,
     fb: &mut FaceNormals,
     n0: Vec3,
+    cached: Feature,
     best: &mut Best,
 ) {
     let na = pa.r.tr_mul_vec(n0);
     let nb = pb.r.tr_mul_vec(n0);
+    let mut da = [0.0f64; MAX_VERTICES];
+    let mut db = [0.0f64; MAX_VERTICES];
     let mut max_a = f64::NEG_INFINITY;
-    for v in &a.vertices {
-        max_a = max_a.max(na.dot(*v));
+    for (k, v) in a.vertices.iter().enumerate() {
+        da[k] = na.dot(*v);
+        max_a = max_a.max(da[k]);
     }
     let mut min_b = f64::INFINITY;
-    for v in &b.vertices {
-        min_b = min_b.min(nb.dot(*v));
+    for (k, v) in b.vertices.iter().enumerate() {
+        db[k] = nb.dot(*v);
+        min_b = min_b.min(db[k]);
     }
     let d0 = n0.dot(pa.x) + pa.s * max_a - (n0.dot(pb.x) + pb.s * min_b);
-    let eps_a = (0.05 * a.bounding_radius * pa.s + d0.max(0.0)) / pa.s;
-    let eps_b = (0.05 * b.bounding_radius * pb.s + d0.max(0.0)) / pb.s;
-    let mut faces_a = Bits::default();
-    let mut edges_a = Bits::default();
-    let mut faces_b = Bits::default();
-    let mut edges_b = Bits::default();
-    let mut list_ea = [0u16; 3 * MAX_VERTICES];
-    let mut n_ea = 0;
-    let mut list_eb = [0u16; 3 * MAX_VERTICES];
-    let mut n_eb = 0;
-    for (k, v) in a.vertices.iter().enumerate() {
-        if na.dot(*v) >= max_a - eps_a {
-            for &f in &a.vertex_faces
-                [a.vertex_face_start[k] as usize..a.vertex_face_start[k + 1] as usize]
-            {
-                let f = f as usize;
-                if !faces_a.get(f) {
-                    faces_a.set(f);
-                    if a.faces[f].normal.dot(na) > 0.0 {
-                        let n = fa.get(f);
-                        let (d, n) = face_a_overlap(a, pa, b, pb, f, n);
-                        best.offer(d, n, Feature::FaceA(f as u16));
-                    }
-                }
-            }
-            for &e in &a.vertex_edges
-                [a.vertex_edge_start[k] as usize..a.vertex_edge_start[k + 1] as usize]
-            {
-                if !edges_a.get(e as usize) {
-                    edges_a.set(e as usize);
-                    list_ea[n_ea] = e;
-                    n_ea += 1;
-                }
-            }
+    let eps_a = (LOCAL_SEARCH_EPS * a.bounding_radius * pa.s + d0.max(0.0)) / pa.s;
+    let eps_b = (LOCAL_SEARCH_EPS * b.bounding_radius * pb.s + d0.max(0.0)) / pb.s;
+    let mut near_a = Bits::default();
+    let mut near_b = Bits::default();
+    for k in 0..a.vertices.len() {
+        if da[k] >= max_a - eps_a {
+            near_a.set(k);
         }
     }
-    for (k, v) in b.vertices.iter().enumerate() {
-        if nb.dot(*v) <= min_b + eps_b {
-            for &g in &b.vertex_faces
-                [b.vertex_face_start[k] as usize..b.vertex_face_start[k + 1] as usize]
+    for k in 0..b.vertices.len() {
+        if db[k] <= min_b + eps_b {
+            near_b.set(k);
+        }
+    }
+    // the cached feature, re-evaluated in the current pose
+    match cached {
+        Feature::FaceA(f) => {
+            let n = fa.get(f as usize);
+            let (d, n) = face_a_overlap(a, pa, b, pb, f as usize, n);
+            best.offer(d, n, cached);
+        }
+        Feature::FaceB(g) => {
+            let n = fb.get(g as usize);
+            let (d, n) = face_b_overlap(a, pa, b, pb, g as usize, n);
+            best.offer(d, n, cached);
+        }
+        Feature::Edges(ea, eb) => {
+            if let Some((d, n)) = edge_pair_overlap(a, pa, fa, b, pb, fb, ea as usize, eb as usize)
             {
-                let g = g as usize;
-                if !faces_b.get(g) {
-                    faces_b.set(g);
-                    if b.faces[g].normal.dot(nb) < 0.0 {
-                        let n = fb.get(g);
-                        let (d, n) = face_b_overlap(a, pa, b, pb, g, n);
-                        best.offer(d, n, Feature::FaceB(g as u16));
-                    }
-                }
+                best.offer(d, n, cached);
             }
-            for &e in &b.vertex_edges
-                [b.vertex_edge_start[k] as usize..b.vertex_edge_start[k + 1] as usize]
-            {
-                if !edges_b.get(e as usize) {
-                    edges_b.set(e as usize);
-                    list_eb[n_eb] = e;
-                    n_eb += 1;
-                }
-            }
+        }
+        _ => {}
+    }
+    let all_near = |p: &ConvexPolyhedron, f: usize, near: &Bits| {
+        p.face_loop(f).iter().all(|&v| near.get(v as usize))
+    };
+    for f in 0..a.faces.len() {
+        if Feature::FaceA(f as u16) != cached
+            && a.faces[f].normal.dot(na) > 0.0
+            && all_near(a, f, &near_a)
+        {
+            let n = fa.get(f);
+            let (d, n) = face_a_overlap(a, pa, b, pb, f, n);
+            best.offer(d, n, Feature::FaceA(f as u16));
+        }
+    }
+    for g in 0..b.faces.len() {
+        if Feature::FaceB(g as u16) != cached
+            && b.faces[g].normal.dot(nb) < 0.0
+            && all_near(b, g, &near_b)
+        {
+            let n = fb.get(g);
+            let (d, n) = face_b_overlap(a, pa, b, pb, g, n);
+            best.offer(d, n, Feature::FaceB(g as u16));
+        }
+    }
+    let mut list_ea = [0u16; 3 * MAX_VERTICES];
+    let mut n_ea = 0;
+    for (e, edge) in a.edges.iter().enumerate() {
+        if near_a.get(edge.a as usize) && near_a.get(edge.b as usize) {
+            list_ea[n_ea] = e as u16;
+            n_ea += 1;
+        }
+    }
+    let mut list_eb = [0u16; 3 * MAX_VERTICES];
+    let mut n_eb = 0;
+    for (e, edge) in b.edges.iter().enumerate() {
+        if near_b.get(edge.a as usize) && near_b.get(edge.b as usize) {
+            list_eb[n_eb] = e as u16;
+            n_eb += 1;
         }
     }
     for &ea in &list_ea[..n_ea] {
         for &eb in &list_eb[..n_eb] {
+            if Feature::Edges(ea, eb) == cached {
+                continue;
+            }
             if let Some((d, n)) = edge_pair_overlap(a, pa, fa, b, pb, fb, ea as usize, eb as usize)
             {
                 best.offer(d, n, Feature::Edges(ea, eb));
@@ -624,28 +689,29 @@ fn local_search(
     }
 }
 
-/// Sutherland–Hodgman clip of `poly[..n]` by the half-space `s·p ≤ off`; returns the new count.
-fn clip(poly: &mut [Vec3; 4 * MAX_FACE_VERTICES], n: usize, s: Vec3, off: f64) -> usize {
-    let mut out = [Vec3::ZERO; 4 * MAX_FACE_VERTICES];
+/// Clipping buffer: an incident face (≤ MAX_FACE_VERTICES) clipped by ≤ MAX_FACE_VERTICES
+/// half-spaces has at most 2·MAX_FACE_VERTICES vertices.
+type ClipBuf = [Vec3; 2 * MAX_FACE_VERTICES];
+
+/// Sutherland–Hodgman clip of `src[..n]` by the half-space `s·p ≤ off` into `dst`; returns the
+/// new count.
+fn clip(src: &ClipBuf, n: usize, dst: &mut ClipBuf, s: Vec3, off: f64) -> usize {
     let mut m = 0;
     for k in 0..n {
-        let p = poly[k];
-        let q = poly[(k + 1) % n];
+        let p = src[k];
+        let q = src[if k + 1 == n { 0 } else { k + 1 }];
         let dp = s.dot(p) - off;
         let dq = s.dot(q) - off;
-        if dp <= 0.0 && m < out.len() {
-            out[m] = p;
+        if dp <= 0.0 && m < dst.len() {
+            dst[m] = p;
             m += 1;
         }
-        if (dp < 0.0 && dq > 0.0) || (dp > 0.0 && dq < 0.0) {
+        if ((dp < 0.0 && dq > 0.0) || (dp > 0.0 && dq < 0.0)) && m < dst.len() {
             let t = dp / (dp - dq);
-            if m < out.len() {
-                out[m] = p + (q - p) * t;
-                m += 1;
-            }
+            dst[m] = p + (q - p) * t;
+            m += 1;
         }
     }
-    poly[..m].copy_from_slice(&out[..m]);
     m
 }
 
@@ -671,23 +737,32 @@ fn face_contact_point(
             g_best = g;
         }
     }
-    let mut poly = [Vec3::ZERO; 4 * MAX_FACE_VERTICES];
+    let mut buf_a: ClipBuf = [Vec3::ZERO; 2 * MAX_FACE_VERTICES];
+    let mut buf_b: ClipBuf = [Vec3::ZERO; 2 * MAX_FACE_VERTICES];
     let lp = inc.face_loop(g_best);
     let mut n = lp.len();
     for (k, &v) in lp.iter().enumerate() {
-        poly[k] = pi.to_world(inc.vertices[v as usize]);
+        buf_a[k] = pi.to_world(inc.vertices[v as usize]);
     }
     let rl = refp.face_loop(rf);
     let plane = nref.dot(pr.x) + pr.s * refp.faces[rf].offset;
+    let mut in_a = true;
+    let mut a = pr.to_world(refp.vertices[rl[0] as usize]);
     for k in 0..rl.len() {
-        let a = pr.to_world(refp.vertices[rl[k] as usize]);
-        let b = pr.to_world(refp.vertices[rl[(k + 1) % rl.len()] as usize]);
+        let b = pr.to_world(refp.vertices[rl[if k + 1 == rl.len() { 0 } else { k + 1 }] as usize]);
         let s = (b - a).cross(nref);
-        n = clip(&mut poly, n, s, s.dot(a));
+        n = if in_a {
+            clip(&buf_a, n, &mut buf_b, s, s.dot(a))
+        } else {
+            clip(&buf_b, n, &mut buf_a, s, s.dot(a))
+        };
+        in_a = !in_a;
+        a = b;
         if n == 0 {
             break;
         }
     }
+    let poly = if in_a { &buf_a } else { &buf_b };
     let mut wsum = 0.0;
     let mut acc = Vec3::ZERO;
     for p in &poly[..n] {

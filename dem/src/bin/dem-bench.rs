@@ -52,6 +52,14 @@ fn parse_args() -> Args {
     a
 }
 
+/// Seconds of wall clock allowed for settling one packing (`DEM_BENCH_SETTLE_S`, default 900).
+fn settle_wall_limit() -> f64 {
+    std::env::var("DEM_BENCH_SETTLE_S")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(900.0)
+}
+
 fn cache_dir() -> PathBuf {
     let base = std::env::var("CARGO_TARGET_DIR").unwrap_or_else(|_| "target".into());
     let d = Path::new(&base).join("dem-bench-cache");
@@ -134,7 +142,8 @@ fn settled(name: &str, kind: ParticleKind, count: usize) -> World {
             (2 * touching + wall_touching) as f64 / w.body_count() as f64,
             t0.elapsed().as_secs_f64()
         );
-        if report.settled || w.time() > 1.5 {
+        // wall-clock cap on a loaded 2-core machine; the table reports the state reached
+        if report.settled || w.time() > 1.5 || t0.elapsed().as_secs_f64() > settle_wall_limit() {
             break;
         }
     }
