@@ -607,13 +607,13 @@ fn local_search(
     let eps_b = (LOCAL_SEARCH_EPS * b.bounding_radius * pb.s + d0.max(0.0)) / pb.s;
     let mut near_a = Bits::default();
     let mut near_b = Bits::default();
-    for k in 0..a.vertices.len() {
-        if da[k] >= max_a - eps_a {
+    for (k, d) in da.iter().enumerate().take(a.vertices.len()) {
+        if *d >= max_a - eps_a {
             near_a.set(k);
         }
     }
-    for k in 0..b.vertices.len() {
-        if db[k] <= min_b + eps_b {
+    for (k, d) in db.iter().enumerate().take(b.vertices.len()) {
+        if *d <= min_b + eps_b {
             near_b.set(k);
         }
     }
