@@ -207,6 +207,7 @@ impl PrepSpec {
             shapes_per_class: 4,
             seating_load: 2_000.0,
             lift_height: 0.15,
+            max_settle_time: 0.3,
             ..PrepSpec::seed_model(seed)
         }
     }
@@ -260,7 +261,7 @@ pub struct PrepReport {
 pub struct AssemblyChecks {
     /// Particle count.
     pub particles: usize,
-    /// Porosity in the control volume under the tie (−).
+    /// Porosity under the tie (base to tie bottom, tie length × box width), by point sampling (−).
     pub porosity: f64,
     /// Largest contact overlap relative to the smaller particle size (−).
     pub max_overlap_ratio: f64,
@@ -670,21 +671,31 @@ impl Assembly {
             ),
             &mut log,
         );
-        // shoulder shaping and the tie pocket: keep particles below the target surface
+        // shoulder shaping and the tie pocket: keep particles below the target surface and
+        // particles with no vertex inside the tie's footprint above its design bottom
         let tie_half = Vec3::new(0.5 * g.tie_length, 0.5 * g.tie_width, 0.5 * g.tie_height);
-        let tie_z = g.depth_below_tie + tie_half.z;
         let poses = poses_of(&world, placed);
+        let footprint_top = |p: &Particle, q: &Pose| -> f64 {
+            let poly = &shapes[p.shape as usize].polyhedron;
+            let rot = q.orientation.mul(poly.input_rotation);
+            let pad = 0.002;
+            poly.vertices
+                .iter()
+                .map(|v| q.position + rot.rotate(*v * p.size))
+                .filter(|w| w.x.abs() < tie_half.x + pad && w.y.abs() < tie_half.y + pad)
+                .map(|w| w.z)
+                .fold(f64::NEG_INFINITY, f64::max)
+        };
         let mut keep_p = Vec::new();
         let mut keep_q = Vec::new();
+        let mut tie_bottom = g.depth_below_tie;
         for (p, q) in particles.iter().zip(&poses) {
             let x = q.position;
-            let r = p.size * shapes[p.shape as usize].polyhedron.bounding_radius;
-            let in_tie = x.x.abs() < tie_half.x + r
-                && x.y.abs() < tie_half.y + r
-                && x.z + r > g.depth_below_tie;
-            if x.z <= g.surface(x.x) && !in_tie {
+            let top = footprint_top(p, q);
+            if x.z <= g.surface(x.x) && top <= g.depth_below_tie {
                 keep_p.push(*p);
                 keep_q.push(*q);
+                tie_bottom = tie_bottom.max(top);
             }
         }
         let generated = particles.len();
@@ -694,9 +705,10 @@ impl Assembly {
             format!("shoulder shaping and tie pocket: {n} of {generated} particles kept"),
             &mut log,
         );
-        // seat the crosstie: dynamic, seating load, full friction
-        let tie_pose = Pose {
-            position: Vec3::new(0.0, 0.0, tie_z + 0.002),
+        // seat the crosstie: dynamic, seating load, full friction; raised in 5 mm steps if an
+        // edge of a particle still cuts into it
+        let mut tie_pose = Pose {
+            position: Vec3::new(0.0, 0.0, tie_bottom + tie_half.z + 0.002),
             orientation: dem::Quat::IDENTITY,
             velocity: Vec3::ZERO,
         };
@@ -704,19 +716,30 @@ impl Assembly {
             damping_ratio: spec.preparation_damping,
             ..spec.contact
         };
-        world = build_world(
-            config,
-            seat_contact,
-            &shapes,
-            &particles,
-            &keep_q,
-            spec.density,
-            &g,
-            &walls,
-            Some(tie_pose),
-        )
-        .map_err(eng("seating"))?;
         let tie = n;
+        let mut raised = 0;
+        world = loop {
+            let mut w = build_world(
+                config,
+                seat_contact,
+                &shapes,
+                &particles,
+                &keep_q,
+                spec.density,
+                &g,
+                &walls,
+                Some(tie_pose),
+            )
+            .map_err(eng("seating"))?;
+            match w.initialize() {
+                Ok(()) => break w,
+                Err(DemError::InitialOverlap { body_b, .. }) if body_b == tie && raised < 20 => {
+                    tie_pose.position.z += 0.005;
+                    raised += 1;
+                }
+                Err(e) => return Err(eng("seating")(e)),
+            }
+        };
         world
             .set_local_damping(spec.local_damping)
             .map_err(eng("seating"))?;
@@ -763,6 +786,8 @@ impl Assembly {
             &mut log,
         );
         world.set_local_damping(0.0).map_err(eng("settling"))?;
+        // one undamped step so that the stored forces belong to the dynamic law
+        world.run(1).map_err(eng("settling"))?;
         let report = PrepReport {
             particles: n,
             generated,
@@ -886,19 +911,45 @@ impl Assembly {
         let w = self.world()?;
         let g = &self.spec.geometry;
         let n = self.particles.len();
-        // porosity in a control volume under the tie, away from walls and base
-        let r = 0.5 * 0.0635 * self.spec.size_scale;
-        let (x0, y0) = (0.5 * g.tie_length - r, 0.5 * g.box_width - r);
-        let (z0, z1) = (r, g.depth_below_tie - r);
-        let mut solid = 0.0;
-        for (b, p) in self.particles.iter().enumerate() {
-            let x = w.position(b);
-            if x.x.abs() < x0 && x.y.abs() < y0 && x.z > z0 && x.z < z1 {
-                solid += self.shapes[p.shape as usize].polyhedron.volume * p.size.powi(3);
+        // porosity under the tie (|x| < L_tie/2, all y, base to tie bottom) by point sampling:
+        // 40 × 10 × 10 points on a regular grid, each tested against the particles' face planes
+        let tie_bottom = w.position(self.tie()).z - 0.5 * g.tie_height;
+        let (nx, ny, nz) = (40usize, 10usize, 10usize);
+        let (ex, ey, ez) = (g.tie_length, g.box_width, tie_bottom);
+        let mut inside = 0usize;
+        let frames: Vec<(Vec3, dem::Quat, f64, f64)> = (0..n)
+            .map(|b| {
+                let poly = &self.shapes[self.particles[b].shape as usize].polyhedron;
+                (
+                    w.position(b),
+                    w.orientation(b).mul(poly.input_rotation),
+                    self.particles[b].size,
+                    poly.bounding_radius * self.particles[b].size,
+                )
+            })
+            .collect();
+        for i in 0..nx {
+            for j in 0..ny {
+                for k in 0..nz {
+                    let p = Vec3::new(
+                        -0.5 * ex + ex * (i as f64 + 0.5) / nx as f64,
+                        -0.5 * ey + ey * (j as f64 + 0.5) / ny as f64,
+                        ez * (k as f64 + 0.5) / nz as f64,
+                    );
+                    let hit = frames.iter().enumerate().any(|(b, (x, q, s, r))| {
+                        let d = p - *x;
+                        if d.norm_squared() > r * r {
+                            return false;
+                        }
+                        let local = q.conjugate().rotate(d) * (1.0 / s);
+                        let poly = &self.shapes[self.particles[b].shape as usize].polyhedron;
+                        poly.faces.iter().all(|f| f.normal.dot(local) <= f.offset)
+                    });
+                    inside += hit as usize;
+                }
             }
         }
-        let control = 4.0 * x0 * y0 * (z1 - z0);
-        let porosity = 1.0 - solid / control;
+        let porosity = 1.0 - inside as f64 / (nx * ny * nz) as f64;
         let mut max_overlap: f64 = 0.0;
         let contacts = w.contacts();
         for c in &contacts {

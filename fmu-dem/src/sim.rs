@@ -82,7 +82,6 @@ impl Sim {
             Vec3::new(-g.rail_seat, 0.0, 0.5 * g.tie_height),
             Vec3::new(g.rail_seat, 0.0, 0.5 * g.tie_height),
         ];
-        let tie = assembly.tie();
         let defaults = probes::figure13_particles(&assembly, &world);
         let probes = [
             options.probe_particles[0].unwrap_or(defaults[0]),
@@ -109,12 +108,13 @@ impl Sim {
             },
             seats,
             seat_z0: 0.0,
-            reaction0: world.contact_force(tie).z,
+            reaction0: 0.0,
             probes,
             assembly,
         };
         sim.world = Some(world);
         sim.seat_z0 = sim.seat_height();
+        sim.reaction0 = sim.reaction();
         Ok(sim)
     }
 
@@ -303,6 +303,7 @@ impl Sim {
         w.set_local_damping(alpha).map_err(e)?;
         w.run((duration / dt).ceil() as u64).map_err(e)?;
         w.set_local_damping(0.0).map_err(e)?;
+        w.run(1).map_err(e)?;
         self.seat_z0 = self.seat_height();
         self.reaction0 = self.reaction();
         Ok(())
@@ -328,6 +329,7 @@ impl Sim {
         w.set_local_damping(alpha).map_err(e)?;
         w.run((duration / dt).ceil() as u64).map_err(e)?;
         w.set_local_damping(0.0).map_err(e)?;
+        w.run(1).map_err(e)?;
         Ok(())
     }
 
@@ -357,8 +359,13 @@ impl Sim {
     }
 
     /// Vertical force of the ballast on the crosstie (N, up positive), weight included.
+    /// From the state's total force (valid right after a restore, unlike the engine's per-body
+    /// contact sums): `F_contact = F_total − m g − 2 F_applied` (local damping is off).
     pub fn reaction(&self) -> f64 {
-        self.world_ref().contact_force(self.assembly.tie()).z
+        let w = self.world_ref();
+        let t = self.assembly.tie();
+        let m = w.body(t).mass;
+        w.state().force[t].z - m * w.config().gravity.z - 2.0 * self.clock.applied
     }
 
     /// Change of the ballast reaction per rail seat since the settled state (N, up positive);

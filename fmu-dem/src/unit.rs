@@ -96,12 +96,34 @@ struct Params {
 }
 
 /// The DEM unit.
-#[derive(Clone, Serialize, Deserialize)]
+#[derive(Serialize, Deserialize)]
 pub struct DemUnit {
     params: Params,
     resources: Option<String>,
     f_seat: f64,
     sim: Option<Sim>,
+}
+
+impl Clone for DemUnit {
+    fn clone(&self) -> Self {
+        DemUnit {
+            params: self.params.clone(),
+            resources: self.resources.clone(),
+            f_seat: self.f_seat,
+            sim: self.sim.clone(),
+        }
+    }
+
+    /// Field-wise, so that restoring a state into a live instance reuses its engine world.
+    fn clone_from(&mut self, src: &Self) {
+        self.params.clone_from(&src.params);
+        self.resources.clone_from(&src.resources);
+        self.f_seat = src.f_seat;
+        match (&mut self.sim, &src.sim) {
+            (Some(a), Some(b)) => a.clone_from(b),
+            (a, b) => *a = b.clone(),
+        }
+    }
 }
 
 fn parse_times(name: &str, s: &str) -> ModelResult<Vec<f64>> {

@@ -119,3 +119,56 @@ fn static_load_reaction_equals_load_plus_weight() {
     assert!((s.ballast_force_per_seat() + f).abs() < 0.01 * f.abs() + 0.01 * tie_weight);
     assert!(s.tie_displacement() < 0.0);
 }
+
+#[test]
+fn probes_write_fabric_histogram_and_vtk_at_requested_times() {
+    let a = assembly();
+    let dir = std::env::temp_dir().join(format!("fmu-dem-probes-{}", std::process::id()));
+    let g = a.spec.geometry;
+    let options = SimOptions {
+        fabric: Some(dem_unit::probes::FabricSpec {
+            times: vec![1e-3],
+            region: [
+                -g.box_length,
+                g.box_length,
+                -1.0,
+                1.0,
+                0.0,
+                g.depth_below_tie,
+            ],
+            bands: 4,
+        }),
+        vtk_times: vec![1e-3],
+        output_dir: dir.display().to_string(),
+        ..SimOptions::default()
+    };
+    let mut s = Sim::new(a.clone(), options).unwrap();
+    s.advance(2e-3, -500.0, 0.0).unwrap();
+    let files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    let csv = files
+        .iter()
+        .find(|p| p.extension().is_some_and(|e| e == "csv"))
+        .expect("fabric csv");
+    let vtk = files
+        .iter()
+        .find(|p| p.extension().is_some_and(|e| e == "vtk"))
+        .expect("vtk");
+    let text = std::fs::read_to_string(csv).unwrap();
+    let rows: Vec<&str> = text.lines().skip(2).collect();
+    assert_eq!(rows.len(), 2 * 4 * 4);
+    let counted: usize = rows
+        .iter()
+        .map(|r| r.split(',').nth(6).unwrap().parse::<usize>().unwrap())
+        .sum();
+    assert!(
+        counted > 0 && counted.is_multiple_of(2),
+        "{counted} normals"
+    );
+    let v = std::fs::read_to_string(vtk).unwrap();
+    assert!(v.starts_with("# vtk DataFile Version 3.0"));
+    assert!(v.contains("POLYGONS") && v.contains("SCALARS body int 1"));
+    let _ = std::fs::remove_dir_all(dir);
+}
