@@ -105,6 +105,19 @@ impl CollectingLogger {
             .map(|mut m| std::mem::take(&mut *m))
             .unwrap_or_default()
     }
+
+    /// Takes the messages collected so far as lines `[status] instance category: message`.
+    pub fn take_lines(&self) -> Vec<String> {
+        self.take()
+            .into_iter()
+            .map(|m| {
+                format!(
+                    "[{}] {} {}: {}",
+                    m.status, m.instance, m.category, m.message
+                )
+            })
+            .collect()
+    }
 }
 
 // The shim has exactly the standard logger signature.

@@ -27,8 +27,9 @@ use serde::{Deserialize, Serialize};
 /// light damping; parameters.md §4).
 pub const STABILITY_MARGIN: f64 = 1.8;
 
-/// Default inner integration step (s), chosen by the convergence study in docs/track.md.
-pub const DEFAULT_INNER_DT: f64 = 2.5e-5;
+/// Default inner integration step (s): the convergence study in docs/track.md, with a 2.4× margin
+/// below an instability observed at 2.5e-5 s when wheels leave the span (docs/track.md, "Not yet").
+pub const DEFAULT_INNER_DT: f64 = 1e-5;
 
 /// Run parameters: speed, start position, inner step, lift-off limit.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

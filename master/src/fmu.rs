@@ -7,12 +7,13 @@
 
 use fmi::description::{ModelDescription, ScalarVariable};
 use fmi::import::Library;
+use fmi::logger::CollectingLogger;
 use fmi::types::*;
 use fmi::{Causality, VarType};
 use std::collections::HashMap;
-use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::ffi::{c_char, CStr, CString};
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 /// Why an FMU could not be imported or one of its calls failed.
 #[derive(Debug, thiserror::Error)]
@@ -262,16 +263,8 @@ impl Fmu {
 
     /// Instantiates a co-simulation instance with a logger that collects the FMU's messages.
     pub fn instantiate(self: &Arc<Self>, instance_name: &str) -> Result<Instance, FmuError> {
-        let sink = Box::new(LogSink {
-            messages: Mutex::new(Vec::new()),
-        });
-        let callbacks = Box::new(fmi2CallbackFunctions {
-            logger: Some(master_fmi2_logger),
-            allocateMemory: Some(master_fmi2_calloc),
-            freeMemory: Some(master_fmi2_free),
-            stepFinished: None,
-            componentEnvironment: &*sink as *const LogSink as *mut c_void,
-        });
+        let sink = CollectingLogger::new(false);
+        let callbacks = Box::new(sink.callbacks());
         let name = CString::new(instance_name).map_err(|_| FmuError::Unsupported {
             instance: instance_name.into(),
             message: "instance name contains a NUL byte".into(),
@@ -297,7 +290,7 @@ impl Fmu {
                 instance: instance_name.into(),
                 function: "fmi2Instantiate",
                 status: Status::Error,
-                messages: sink.take(),
+                messages: sink.take_lines(),
             });
         }
         Ok(Instance {
@@ -357,54 +350,6 @@ unsafe fn cstr(p: *const c_char) -> String {
     }
 }
 
-extern "C" {
-    fn master_fmi2_logger(
-        env: fmi2ComponentEnvironment,
-        instance: fmi2String,
-        status: fmi2Status,
-        category: fmi2String,
-        message: fmi2String,
-        ...
-    );
-    fn master_fmi2_calloc(count: usize, size: usize) -> *mut c_void;
-    fn master_fmi2_free(pointer: *mut c_void);
-}
-
-/// Messages an instance logged, collected by the C shim's sink.
-struct LogSink {
-    messages: Mutex<Vec<String>>,
-}
-
-impl LogSink {
-    fn take(&self) -> Vec<String> {
-        std::mem::take(&mut *self.messages.lock().unwrap_or_else(|e| e.into_inner()))
-    }
-}
-
-/// Called by the C shim with the formatted message.
-#[no_mangle]
-extern "C" fn master_log_sink(
-    env: *mut c_void,
-    instance: *const c_char,
-    status: c_int,
-    category: *const c_char,
-    message: *const c_char,
-) {
-    if env.is_null() {
-        return;
-    }
-    // SAFETY: env is the LogSink we passed as componentEnvironment; strings are C strings or null.
-    let sink = unsafe { &*(env as *const LogSink) };
-    let (instance, category, message) = unsafe { (cstr(instance), cstr(category), cstr(message)) };
-    let line = format!(
-        "[{}] {instance} {category}: {message}",
-        Status::from_raw(status)
-    );
-    if let Ok(mut m) = sink.messages.lock() {
-        m.push(line);
-    }
-}
-
 /// A co-simulation instance of an [`Fmu`]. Every call checks the status: `fmi2OK` and
 /// `fmi2Warning` pass, anything else is an [`FmuError::Call`] naming the instance and function
 /// and carrying what the FMU logged.
@@ -412,7 +357,7 @@ pub struct Instance {
     fmu: Arc<Fmu>,
     name: String,
     component: fmi2Component,
-    sink: Box<LogSink>,
+    sink: Box<CollectingLogger>,
     _callbacks: Box<fmi2CallbackFunctions>,
     rollback: fmi2FMUstate,
     dead: bool,
@@ -441,7 +386,7 @@ impl Instance {
 
     /// Messages logged since the last call to this method (warnings included).
     pub fn take_messages(&self) -> Vec<String> {
-        self.sink.take()
+        self.sink.take_lines()
     }
 
     fn check(&mut self, function: &'static str, raw: fmi2Status) -> Result<(), FmuError> {
@@ -456,7 +401,7 @@ impl Instance {
                     instance: self.name.clone(),
                     function,
                     status,
-                    messages: self.sink.take(),
+                    messages: self.sink.take_lines(),
                 })
             }
         }

@@ -55,6 +55,14 @@ enum Command {
         /// The scene file (TOML).
         scene: PathBuf,
     },
+    /// Figures and report.md from finished runs (a report set, see report/src/lib.rs).
+    Report {
+        /// The report set (TOML: title and one [[run]] per result CSV).
+        set: PathBuf,
+        /// Folder for the SVG figures and report.md.
+        #[arg(long, default_value = "out/report")]
+        out: PathBuf,
+    },
     /// Master overhead per unit per doStep on the pad FMU, beside fmpy's loop.
     Bench {
         /// The pad FMU (default: $TRACK_COSIM_FMU_DIR/pad.fmu or target/fmu/pad.fmu).
@@ -99,6 +107,7 @@ fn main() -> Result<()> {
                 )
             })?;
             println!("{summary}");
+            write_summary(m.out_dir(), &summary)?;
         }
         Command::Resume {
             checkpoint,
@@ -125,12 +134,43 @@ fn main() -> Result<()> {
             print_header(&system);
             println!("{}: OK", scene.display());
         }
+        Command::Report { set, out } => {
+            let report_set = report::ReportSet::read(&set)?;
+            let measures = report::build(&report_set, &out)
+                .with_context(|| format!("building the report of {}", set.display()))?;
+            for m in &measures {
+                println!(
+                    "{:<28} {:>3} peaks, peak displacement loco {:.3} mm / coach {:.3} mm",
+                    m.label,
+                    m.peaks,
+                    m.peak_displacement_locomotive * 1e3,
+                    m.peak_displacement_coach * 1e3
+                );
+            }
+            println!("report: {}", out.join("report.md").display());
+        }
         Command::Bench {
             fmu,
             steps,
             no_python,
         } => bench::run(fmu, steps, !no_python)?,
     }
+    Ok(())
+}
+
+/// Writes `summary.txt` (the printed summary) and `summary.toml` (wall time, iterations) beside
+/// the results, for `master report`.
+fn write_summary(out: &std::path::Path, summary: &master::run::Summary) -> Result<()> {
+    std::fs::write(out.join("summary.txt"), summary.to_string())
+        .with_context(|| format!("writing {}", out.join("summary.txt").display()))?;
+    let toml = format!(
+        "wall_time_s = {:?}\nmacro_steps = {}\nmean_iterations = {:?}\n",
+        summary.wall.as_secs_f64(),
+        summary.stats.steps,
+        summary.mean_iterations()
+    );
+    std::fs::write(out.join("summary.toml"), toml)
+        .with_context(|| format!("writing {}", out.join("summary.toml").display()))?;
     Ok(())
 }
 

@@ -87,7 +87,7 @@
     </ScalarVariable>
     <!-- index 17 -->
     <ScalarVariable name="inner_dt" valueReference="16" description="inner integration step (explicit limit about 4.5e-5 s with the defaults)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0" start="2.5e-5"/>
+      <Real unit="s" min="0.0" start="1e-5"/>
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="liftoff_limit" valueReference="17" description="a wheel out of contact longer than this ends the step with an error" causality="parameter" variability="fixed" initial="exact">

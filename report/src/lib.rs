@@ -124,7 +124,7 @@ pub struct RunMeasures {
     /// Largest upward and downward crosstie acceleration, m/s² (both positive).
     pub max_up_acceleration: f64,
     pub max_down_acceleration: f64,
-    /// For each paper line: the strongest spectral peak within ±1.5 Hz (Hz, relative amplitude).
+    /// For each paper line: the strongest spectral peak within ±1 Hz (Hz, relative amplitude).
     pub spectrum_matches: Vec<(f64, Option<(f64, f64)>)>,
     pub wall_time_s: Option<f64>,
     pub mean_iterations: Option<f64>,
@@ -165,7 +165,7 @@ pub fn measure(run: &Run, data: &Series) -> Result<RunMeasures, ReportError> {
         .map(|&line| {
             let best = local
                 .iter()
-                .filter(|(fr, _)| (fr - line).abs() <= 1.5)
+                .filter(|(fr, _)| (fr - line).abs() <= 1.0)
                 .max_by(|x, y| x.1.total_cmp(&y.1))
                 .map(|&(fr, am)| (fr, am / max_amp));
             (line, best)
@@ -209,8 +209,20 @@ pub fn build(set: &ReportSet, out: &Path) -> Result<Vec<RunMeasures>, ReportErro
     let mut measures = Vec::new();
     let mut data = Vec::new();
     for run in &set.runs {
-        let series = Series::read(&set.base.join(&run.results))?;
-        measures.push(measure(run, &series)?);
+        let results = set.base.join(&run.results);
+        let series = Series::read(&results)?;
+        let mut m = measure(run, &series)?;
+        // The master writes summary.toml beside its results; the set's values take precedence.
+        if let Some(summary) = results.parent().map(|d| d.join("summary.toml")) {
+            if let Ok(text) = std::fs::read_to_string(&summary) {
+                if let Ok(table) = text.parse::<toml::Table>() {
+                    let get = |k: &str| table.get(k).and_then(|v| v.as_float());
+                    m.wall_time_s = m.wall_time_s.or(get("wall_time_s"));
+                    m.mean_iterations = m.mean_iterations.or(get("mean_iterations"));
+                }
+            }
+        }
+        measures.push(m);
         data.push(series);
     }
     let mut md = String::new();
@@ -393,7 +405,7 @@ pub fn build(set: &ReportSet, out: &Path) -> Result<Vec<RunMeasures>, ReportErro
             .spectrum_matches
             .iter()
             .map(|(_, hit)| {
-                hit.map_or("none within ±1.5 Hz".into(), |(f, a)| {
+                hit.map_or("none within ±1 Hz".into(), |(f, a)| {
                     format!("{f:.2} Hz ({:.0} %)", a * 100.0)
                 })
             })

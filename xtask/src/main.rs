@@ -2,7 +2,8 @@
 //!
 //! - `cargo xtask fmu`: builds the release `cdylib` of every unit (packages with
 //!   `[package.metadata.fmu] model-identifier`) and writes `target/fmu/<modelIdentifier>.fmu`.
-//! - `cargo xtask demo`: the end-to-end demo on built-in defaults.
+//! - `cargo xtask demo`: the end-to-end demo on built-in defaults: packages the FMUs, runs
+//!   `scenes/quick.toml` through the master and writes its report to `out/quick-report/`.
 //! - `cargo xtask test`: packages every FMU, then runs the whole test suite in release against them.
 //! - `cargo xtask descriptions`: regenerates `model-descriptions/<id>/modelDescription.xml` from each
 //!   unit's variable table (through the unit's own `model_description` test with `FMI_BLESS=1`).
@@ -256,9 +257,22 @@ fn main() -> Result<()> {
         Task::Descriptions => descriptions(&ws),
         Task::Demo => {
             package(&ws, &[])?;
-            run(Command::new("python3")
-                .arg(ws.root.join("tools/fmpy_check.py"))
-                .arg(ws.target.join("fmu")))
+            let fmu_dir = ws.target.join("fmu");
+            let master = |args: &[&str]| {
+                let mut c = cargo();
+                c.current_dir(&ws.root)
+                    .args(["run", "--release", "--quiet", "-p", "master", "--"])
+                    .args(args)
+                    .env("TRACK_COSIM_FMU_DIR", &fmu_dir);
+                c
+            };
+            run(&mut master(&["run", "scenes/quick.toml", "--quiet"]))?;
+            run(&mut master(&[
+                "report",
+                "scenes/reports/quick.toml",
+                "--out",
+                "out/quick-report",
+            ]))
         }
         Task::Test { cargo_test_args } => {
             package(&ws, &[])?;
