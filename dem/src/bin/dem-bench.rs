@@ -176,8 +176,26 @@ fn settled(name: &str, kind: ParticleKind, count: usize) -> World {
 struct Measure {
     threads: usize,
     rate_per_core: f64,
+    rate_per_cpu_second: f64,
+    cpu_share: f64,
     profile: dem::Profile,
     wall: f64,
+}
+
+/// CPU seconds used by this process so far (user + system, from /proc/self/stat; Linux).
+fn process_cpu_seconds() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
+        return f64::NAN;
+    };
+    // fields after the ")" of the command name: state is field 3, utime 14, stime 15
+    let after = stat.rsplit_once(')').map(|x| x.1).unwrap_or("");
+    let f: Vec<&str> = after.split_whitespace().collect();
+    let ticks = |i: usize| {
+        f.get(i)
+            .and_then(|x| x.parse::<f64>().ok())
+            .unwrap_or(f64::NAN)
+    };
+    (ticks(11) + ticks(12)) / 100.0
 }
 
 fn measure(name: &str, kind: ParticleKind, count: usize, threads: usize, steps: u64) -> Measure {
@@ -189,13 +207,17 @@ fn measure(name: &str, kind: ParticleKind, count: usize, threads: usize, steps: 
         let mut w = settled(name, kind, count);
         w.run(100).expect("warm-up");
         w.reset_profile();
+        let c0 = process_cpu_seconds();
         let t0 = Instant::now();
         w.run(steps).expect("run");
         let wall = t0.elapsed().as_secs_f64();
+        let cpu = process_cpu_seconds() - c0;
         let n = w.body_count() as f64;
         Measure {
             threads,
             rate_per_core: n * steps as f64 / wall / threads as f64,
+            rate_per_cpu_second: n * steps as f64 / cpu,
+            cpu_share: cpu / (wall * threads as f64),
             profile: *w.profile(),
             wall,
         }
@@ -292,8 +314,8 @@ timestep 1e-5\nthermo 1000\nrun 100\nrun {steps}\n",
     Some(path)
 }
 
-/// Runs LAMMPS on `procs` MPI ranks; returns the loop time (s) of the last run.
-fn run_lammps(input: &Path, procs: usize) -> Option<f64> {
+/// Runs LAMMPS on `procs` MPI ranks; returns (loop time s, CPU use fraction) of the last run.
+fn run_lammps(input: &Path, procs: usize) -> Option<(f64, f64)> {
     let dir = input.parent()?;
     let log = format!("log.np{procs}.lammps");
     let out = if procs == 1 {
@@ -330,7 +352,16 @@ fn run_lammps(input: &Path, procs: usize) -> Option<f64> {
     }
     let text = std::fs::read_to_string(dir.join(&log)).ok()?;
     let line = text.lines().rfind(|l| l.starts_with("Loop time of"))?;
-    line.split_whitespace().nth(3)?.parse().ok()
+    let loop_time: f64 = line.split_whitespace().nth(3)?.parse().ok()?;
+    // "99.6% CPU use with 1 MPI tasks x 1 OpenMP threads"
+    let cpu = text
+        .lines()
+        .rfind(|l| l.contains("% CPU use with"))
+        .and_then(|l| l.split('%').next())
+        .and_then(|x| x.trim().parse::<f64>().ok())
+        .map(|p| p / 100.0)
+        .unwrap_or(f64::NAN);
+    Some((loop_time, cpu))
 }
 
 fn lammps_available() -> bool {
@@ -394,13 +425,22 @@ fn main() {
         for threads in [1, 2] {
             let m = measure(name, kind, args.count, threads, steps);
             println!(
-                "  {threads} thread(s): {:.3} M particle-steps/s/core ({} steps in {:.2} s)",
+                "  {threads} thread(s): {:.3} M particle-steps/s/core wall, {:.3} M per CPU-second ({} steps in {:.2} s, got {:.0} % of {threads} core(s))",
                 m.rate_per_core / 1e6,
+                m.rate_per_cpu_second / 1e6,
                 steps,
-                m.wall
+                m.wall,
+                100.0 * m.cpu_share
             );
             print_profile(&m.profile, false);
-            table.push((name, m.threads, m.rate_per_core, cpp));
+            table.push((
+                name,
+                m.threads,
+                m.rate_per_core,
+                m.rate_per_cpu_second,
+                m.cpu_share,
+                cpp,
+            ));
         }
     }
     let mut lammps_rows = Vec::new();
@@ -409,9 +449,14 @@ fn main() {
             if let Some(input) = write_lammps(args.count, args.steps) {
                 for procs in [1, 2] {
                     match run_lammps(&input, procs) {
-                        Some(t) => {
+                        Some((t, cpu)) => {
                             let rate = args.count as f64 * args.steps as f64 / t / procs as f64;
-                            lammps_rows.push((procs, rate));
+                            println!(
+                                "LAMMPS np {procs}: loop time {t:.3} s for {} steps, {:.1} % CPU use",
+                                args.steps,
+                                100.0 * cpu
+                            );
+                            lammps_rows.push((procs, rate, rate / cpu, cpu));
                         }
                         None => println!("LAMMPS np {procs}: no loop time parsed"),
                     }
@@ -421,29 +466,33 @@ fn main() {
             println!("LAMMPS not found");
         }
     }
-    println!("\n| case | threads | particle-steps/s/core | contacts/particle | LAMMPS same packing | ratio |");
-    println!("|---|---|---|---|---|---|");
-    for (name, threads, rate, cpp) in &table {
+    println!(
+        "\nparticle-steps per second per core: wall clock, and per CPU-second actually received"
+    );
+    println!("| case | threads | ours wall (M/s/core) | ours per CPU-s (M) | CPU share | contacts/particle | LAMMPS wall (M/s/core) | LAMMPS per CPU-s (M) | ratio per CPU-s |");
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for (name, threads, rate, rate_cpu, share, cpp) in &table {
         let peer = if *name == "spheres" {
-            lammps_rows.iter().find(|r| r.0 == *threads).map(|r| r.1)
+            lammps_rows.iter().find(|r| r.0 == *threads)
         } else {
             None
         };
         match peer {
             Some(p) => println!(
-                "| {name} | {threads} | {:.3} M | {cpp:.2} | {:.3} M | {:.2} |",
+                "| {name} | {threads} | {:.3} | {:.3} | {:.0} % | {cpp:.2} | {:.3} | {:.3} | {:.2} |",
                 rate / 1e6,
-                p / 1e6,
-                rate / p
+                rate_cpu / 1e6,
+                100.0 * share,
+                p.1 / 1e6,
+                p.2 / 1e6,
+                rate_cpu / p.2
             ),
             None => println!(
-                "| {name} | {threads} | {:.3} M | {cpp:.2} | {} | – |",
+                "| {name} | {threads} | {:.3} | {:.3} | {:.0} % | {cpp:.2} | {} | – | – |",
                 rate / 1e6,
-                if *name == "spheres" {
-                    "n/a"
-                } else {
-                    "(no peer)"
-                }
+                rate_cpu / 1e6,
+                100.0 * share,
+                if *name == "spheres" { "n/a" } else { "(no peer)" }
             ),
         }
     }
