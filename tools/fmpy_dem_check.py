@@ -16,6 +16,7 @@ import sys
 import numpy as np
 import fmpy
 from fmpy import read_model_description, extract
+from fmpy.validation import validate_fmu
 from fmpy.fmi2 import FMU2Slave
 
 
@@ -25,7 +26,7 @@ def main():
     stop = 0.03
     if "--stop" in sys.argv:
         stop = float(sys.argv[sys.argv.index("--stop") + 1])
-    problems = fmpy.validate_fmu(fmu)
+    problems = validate_fmu(fmu)
     print("validate:", "no problems" if not problems else problems)
     if problems:
         return 1

@@ -815,6 +815,37 @@ impl Assembly {
         })
     }
 
+    /// Continues the final settling of a stored assembly for at most `max_time` s (simulated)
+    /// with local damping, e.g. when the preparation stopped at its time limit.
+    pub fn settle_more(&mut self, max_time: f64) -> Result<(), AssemblyError> {
+        let mut w = self.world()?;
+        let n = self.particles.len();
+        let spec = self.spec.clone();
+        w.set_local_damping(spec.local_damping)
+            .map_err(eng("settling"))?;
+        let t0 = Instant::now();
+        let (settled, ke, ub) =
+            settle_until(&mut w, n, &spec, max_time, 0.0).map_err(eng("settling"))?;
+        w.set_local_damping(0.0).map_err(eng("settling"))?;
+        w.run(1).map_err(eng("settling"))?;
+        let line = format!(
+            "settled further for {:.3} s: settled = {settled}, KE/particle {ke:.2e} J, unbalanced {ub:.4}",
+            w.time()
+        );
+        self.report.log.push(line);
+        self.report.wall_time += t0.elapsed().as_secs_f64();
+        self.report.simulated_time += w.time();
+        self.report.steps += w.state().step;
+        self.report.settled = settled;
+        self.report.kinetic_energy_per_particle = ke;
+        self.report.unbalanced_ratio = ub;
+        let mut state = w.clone_state();
+        state.time = 0.0;
+        state.step = 0;
+        self.state = state;
+        Ok(())
+    }
+
     /// Index of the crosstie body.
     pub fn tie(&self) -> usize {
         self.particles.len()

@@ -58,6 +58,7 @@ pub struct Sim {
     /// Vertical contact force on the tie in the settled state (N).
     reaction0: f64,
     probes: [usize; 2],
+    retries: u64,
 }
 
 impl Sim {
@@ -111,6 +112,7 @@ impl Sim {
             reaction0: 0.0,
             probes,
             assembly,
+            retries: 0,
         };
         sim.world = Some(world);
         sim.seat_z0 = sim.seat_height();
@@ -193,9 +195,74 @@ impl Sim {
 
     /// Advances by `h` s with the rail-seat force `f0 + slope·(t − t0)` (N per seat).
     /// `h` is split into `ceil(h/Δt)` equal engine steps.
+    ///
+    ///
+    /// Workaround for an engine defect: the polyhedron–polyhedron local search seeded by the
+    /// contact's plane cache can miss the minimum-overlap axis, so that an overlap jumps to
+    /// centimetres in one step without motion; the engine then stops with `Unstable`. The step
+    /// is retried from its start with the plane caches of the offending body's pairs cleared
+    /// (forcing the exhaustive search), up to 4 times, the last two with 2× finer engine steps.
+    /// Deterministic, so rollback stays exact; [`Sim::retries`] counts the retries. After a
+    /// final failure the state is back at the start of the step.
     pub fn advance(&mut self, h: f64, f0: f64, slope: f64) -> Result<(), AssemblyError> {
+        let mut start = self.current_state();
+        let clock = self.clock.clone();
+        let mut result = self.advance_with(h, f0, slope, 1);
+        for refine in [1, 1, 2, 2] {
+            let body = match &result {
+                Err(AssemblyError::Engine {
+                    source: dem::DemError::Unstable { body, .. },
+                    ..
+                }) => *body as u32,
+                _ => return result,
+            };
+            self.retries += 1;
+            for p in start
+                .pairs
+                .iter_mut()
+                .filter(|p| p.i == body || p.j == body)
+            {
+                p.history.plane = dem::narrow_phase::PlaneCache::default();
+            }
+            self.clock = clock.clone();
+            self.world()?
+                .restore(start.clone())
+                .map_err(|source| AssemblyError::Engine {
+                    phase: "retry",
+                    source,
+                })?;
+            let f = self.clock.applied;
+            self.set_seat_force(f)?;
+            result = self.advance_with(h, f0, slope, refine);
+        }
+        if result.is_err() {
+            self.clock = clock;
+            self.world()?
+                .restore(start)
+                .map_err(|source| AssemblyError::Engine {
+                    phase: "retry",
+                    source,
+                })?;
+            let f = self.clock.applied;
+            self.set_seat_force(f)?;
+        }
+        result
+    }
+
+    /// Number of steps retried with refined engine steps (see [`Sim::advance`]).
+    pub fn retries(&self) -> u64 {
+        self.retries
+    }
+
+    fn advance_with(
+        &mut self,
+        h: f64,
+        f0: f64,
+        slope: f64,
+        refine: u64,
+    ) -> Result<(), AssemblyError> {
         let dt = self.time_step;
-        let n = ((h / dt) * (1.0 - 1e-12)).ceil().max(1.0) as u64;
+        let n = refine * ((h / dt) * (1.0 - 1e-12)).ceil().max(1.0) as u64;
         let sub = h / n as f64;
         {
             let w = self.world()?;
@@ -417,6 +484,7 @@ impl Clone for Sim {
             seat_z0: self.seat_z0,
             reaction0: self.reaction0,
             probes: self.probes,
+            retries: self.retries,
         }
     }
 
@@ -494,6 +562,7 @@ impl<'de> Deserialize<'de> for Sim {
             seat_z0: x.seat_z0,
             reaction0: x.reaction0,
             probes: x.probes,
+            retries: 0,
         })
     }
 }

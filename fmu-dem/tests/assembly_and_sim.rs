@@ -20,9 +20,17 @@ fn shipped_assembly_passes_its_own_checks() {
     assert_eq!(c.particles, a.particles.len());
     assert!(c.particles >= 250, "{} particles", c.particles);
     assert!(a.report.settled, "preparation did not reach the thresholds");
+    // porosity under the tie: loose ballast 0.38–0.45; a layer only a few particles thick
+    // between a rigid base and the tie has a strong wall effect (the small preset: 1.7 D50)
+    let layers = a.spec.geometry.depth_below_tie / (0.042 * a.spec.size_scale);
+    let bounds = if layers < 3.0 {
+        0.35..=0.60
+    } else {
+        0.33..=0.48
+    };
     assert!(
-        (0.30..=0.50).contains(&c.porosity),
-        "porosity {}",
+        bounds.contains(&c.porosity),
+        "porosity {} ({layers:.1} D50 thick)",
         c.porosity
     );
     assert!(

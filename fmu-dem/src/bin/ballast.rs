@@ -48,6 +48,15 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Continues the final settling of an assembly (in place or to --out).
+    Settle {
+        assembly: PathBuf,
+        /// Longest extra settling (s, simulated).
+        #[arg(long, default_value_t = 0.3)]
+        time: f64,
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Prints the checks of an assembly.
     Check { assembly: PathBuf },
     /// Half-sine loading for several k_n; fits support stiffness vs k_n; picks k_n for a target.
@@ -115,6 +124,18 @@ fn main() -> Result<()> {
                 a.report.simulated_time
             );
             println!("{c:#?}");
+        }
+        Command::Settle {
+            assembly,
+            time,
+            out,
+        } => {
+            let mut a = Assembly::read(&assembly)?;
+            a.settle_more(time)?;
+            let out = out.unwrap_or(assembly);
+            a.write(&out)?;
+            println!("{}", a.report.log.last().map_or("", |s| s.as_str()));
+            println!("wrote {}", out.display());
         }
         Command::Check { assembly } => {
             let a = Assembly::read(&assembly)?;
