@@ -1,0 +1,269 @@
+//! Stability stress tests of the coupled track + pad + lumped scene (docs/stability.md).
+//!
+//! The explicit Jacobi exchange of the pad force with zero-order hold lags the pad damper by one
+//! macro step on both sides of the pad. For the relative motion of the rail seat node (mass
+//! `m_r = ρA·a`, the rail of one tie bay) and the half tie (`M_s`), with reduced mass
+//! `μ = m_r M_s / (m_r + M_s)`, the lagged damper is an explicit Euler step on the relative
+//! velocity, which flips sign every step once `c_p h / μ > 2`: the predicted limit is
+//! `h* = 2 μ / c_p` (7.63e-4 s with the defaults). These tests check that prediction on the reduced
+//! model and on the real scene, and the documented behaviour at stiffness extremes and under faults.
+
+mod common;
+
+use master::run::RunOptions;
+use nalgebra::DMatrix;
+
+/// Rail mass per metre (kg/m), Zhai 2004 (fmu-track default).
+const RAIL_MASS: f64 = 60.64;
+/// Crosstie spacing (m).
+const SPACING: f64 = 0.61;
+/// Half-tie mass M_s (kg).
+const TIE_MASS: f64 = 125.5;
+/// Pad damping c_p (N·s/m).
+const PAD_DAMPING: f64 = 7.5e4;
+/// Pad stiffness k_p (N/m).
+const PAD_STIFFNESS: f64 = 6.5e7;
+
+/// Predicted explicit-Jacobi (ZOH) step limit `h* = 2 μ / c_p` (s).
+fn predicted_limit(c_p: f64) -> f64 {
+    let m_r = RAIL_MASS * SPACING;
+    let mu = m_r * TIE_MASS / (m_r + TIE_MASS);
+    2.0 * mu / c_p
+}
+
+/// Spectral radius of a real square matrix.
+fn spectral_radius(m: &DMatrix<f64>) -> f64 {
+    m.complex_eigenvalues()
+        .iter()
+        .map(|z| z.norm())
+        .fold(0.0, f64::max)
+}
+
+/// One explicit Jacobi macro step (ZOH) of the reduced model: rail node `m_r` on a spring `k_r`,
+/// tie `M_s` on `k_b, c_b` over the ballast block `M_b` on `k_f, c_f`; each side integrated
+/// exactly (matrix exponential) with the pad force `k_p (u_r − u_s) + c_p (v_r − v_s)` of the
+/// step start held over the step. State `[u_r, v_r, u_s, v_s, u_b, v_b]`.
+/// `ballast = false` leaves the tie free (k_b = c_b = 0).
+fn reduced_amplification(
+    h: f64,
+    m_r: f64,
+    k_r: f64,
+    k_p: f64,
+    c_p: f64,
+    ballast: bool,
+) -> DMatrix<f64> {
+    let (kb, cb) = if ballast { (1.2e8, 5.88e4) } else { (0.0, 0.0) };
+    let (ms, mb, kf, cf) = (TIE_MASS, 531.4, 7.75e7, 3.115e4);
+    let mut a = DMatrix::<f64>::zeros(8, 8);
+    a[(0, 1)] = 1.0;
+    a[(1, 0)] = -k_r / m_r;
+    a[(2, 3)] = 1.0;
+    a[(3, 2)] = -kb / ms;
+    a[(3, 3)] = -cb / ms;
+    a[(3, 4)] = kb / ms;
+    a[(3, 5)] = cb / ms;
+    a[(4, 5)] = 1.0;
+    a[(5, 2)] = kb / mb;
+    a[(5, 3)] = cb / mb;
+    a[(5, 4)] = -(kb + kf) / mb;
+    a[(5, 5)] = -(cb + cf) / mb;
+    // held inputs: column 6 = force on the rail (−F_tie), column 7 = force on the tie (F_tie)
+    a[(1, 6)] = 1.0 / m_r;
+    a[(3, 7)] = 1.0 / ms;
+    let e = (a * h).exp();
+    let phi = e.view((0, 0), (6, 6)).into_owned();
+    let g_rail = e.view((0, 6), (6, 1)).into_owned();
+    let g_tie = e.view((0, 7), (6, 1)).into_owned();
+    let f = DMatrix::from_row_slice(1, 6, &[k_p, c_p, -k_p, -c_p, 0.0, 0.0]);
+    phi - &g_rail * &f + &g_tie * &f
+}
+
+/// Smallest step (grid from 1e-5 s, ×1.05) where the spectral radius exceeds 1 (+1e-7: the free
+/// translation of two free masses is a double eigenvalue 1), refined by bisection.
+fn first_unstable_step(amp: impl Fn(f64) -> DMatrix<f64>) -> f64 {
+    const ONE: f64 = 1.0 + 1e-7;
+    let mut lo = 1e-5;
+    assert!(spectral_radius(&amp(lo)) <= ONE);
+    let mut hi = lo;
+    while spectral_radius(&amp(hi)) <= ONE {
+        lo = hi;
+        hi *= 1.05;
+        assert!(hi < 1.0, "no instability found");
+    }
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        if spectral_radius(&amp(mid)) <= ONE {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    hi
+}
+
+#[test]
+fn reduced_model_explicit_jacobi_limit_is_two_mu_over_cp() {
+    let m_r = RAIL_MASS * SPACING;
+    let mut previous = f64::INFINITY;
+    for scale in [0.5, 1.0, 2.0] {
+        let c_p = PAD_DAMPING * scale;
+        let predicted = predicted_limit(c_p);
+        // two free masses joined by the lagged pad damper: the limit is exactly 2 μ / c_p (Jury)
+        let free = first_unstable_step(|h| reduced_amplification(h, m_r, 0.0, 0.0, c_p, false));
+        // with the pad spring, the ballast under the tie and the rail node on a 1e8 N/m spring
+        let full =
+            first_unstable_step(|h| reduced_amplification(h, m_r, 1e8, PAD_STIFFNESS, c_p, true));
+        eprintln!(
+            "c_p x{scale}: predicted {predicted:.4e} s, free masses {free:.4e} s, reduced model with springs {full:.4e} s ({:+.1} %)",
+            (full / predicted - 1.0) * 100.0
+        );
+        assert!(
+            (free / predicted - 1.0).abs() < 1e-3,
+            "free {free} vs {predicted}"
+        );
+        // the springs move the limit down (measured −35 % at c_p/2, −9 % at c_p, −3 % at 2 c_p);
+        // at the default pad it stays within the stated ±30 %
+        if scale == 1.0 {
+            assert!(
+                (full / predicted - 1.0).abs() < 0.3,
+                "reduced {full} vs {predicted}"
+            );
+        }
+        assert!(full < previous, "the limit falls as c_p grows");
+        previous = full;
+    }
+}
+
+/// The coupled scene (track coupled at crosstie 15, pad, lumped support) as TOML text.
+fn scene(h: f64, stop: f64, coupling: &str, pad: &str, track: &str, support: &str) -> String {
+    let track_fmu = common::track().expect("track.fmu");
+    format!(
+        r#"
+[experiment]
+stop = {stop:?}
+step = {h:?}
+[coupling]
+{coupling}
+[[unit]]
+name = "track"
+fmu = "{track_fmu}"
+parameters = {{ coupled_tie = 15{track} }}
+[[unit]]
+name = "pad"
+fmu = "{pad_fmu}"
+parameters = {{ {pad} }}
+[[unit]]
+name = "support"
+fmu = "{lumped}"
+parameters = {{ {support} }}
+[[connection]]
+from = "track.u_r"
+to = "pad.u_rail"
+[[connection]]
+from = "track.v_r"
+to = "pad.v_rail"
+[[connection]]
+from = "support.u_tie"
+to = "pad.u_tie"
+[[connection]]
+from = "support.v_tie"
+to = "pad.v_tie"
+[[connection]]
+from = "pad.F_rail"
+to = "track.F_a"
+[[connection]]
+from = "pad.F_tie"
+to = "support.F_seat"
+[output]
+log_every = 1000
+[[output.record]]
+variable = "support.u_tie"
+[[output.record]]
+variable = "pad.F_tie"
+"#,
+        track_fmu = track_fmu.display(),
+        pad_fmu = common::pad().display(),
+        lumped = common::lumped().display(),
+    )
+}
+
+const EXPLICIT_JACOBI: &str = "scheme = \"jacobi\"\niterative = false\nhold = \"zero\"";
+const ITERATIVE_JACOBI: &str = "scheme = \"jacobi\"\niterative = true\nhold = \"zero\"\nmax_iterations = 50\nacceleration = { method = \"constant\", omega = 0.35 }\n[[coupling.tolerance]]\nvariable = \"*\"\nabsolute = 100.0";
+
+/// Outcome of a run: `Ok(peak |u_tie|)` or the master's error message.
+fn peak_tie_displacement(text: &str, name: &str) -> Result<f64, String> {
+    match common::run_text(text, name, RunOptions::default()) {
+        Ok((headers, rows, _, _)) => {
+            let col = headers.iter().position(|h| h == "support.u_tie").unwrap();
+            let mut peak = 0.0f64;
+            for r in &rows {
+                assert!(r[col].is_finite(), "{name}: non-finite value in the CSV");
+                peak = peak.max(r[col].abs());
+            }
+            Ok(peak)
+        }
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+/// Stable: the run finishes with the tie peak within 5 % of the reference; unstable: the master
+/// stops with an error or the peak exceeds ten times the reference.
+fn check_limit(c_p: f64, tag: &str) {
+    if common::track().is_none() {
+        eprintln!("NOT YET: no track.fmu; test skipped");
+        return;
+    }
+    let predicted = predicted_limit(c_p);
+    let stop = 0.6;
+    let pad = format!("c_p = {c_p:?}");
+    let reference = peak_tie_displacement(
+        &scene(1e-4, stop, ITERATIVE_JACOBI, &pad, "", ""),
+        &format!("stab-{tag}-ref"),
+    )
+    .expect("reference run");
+    let below = 0.7 * predicted;
+    let above = 1.3 * predicted;
+    let stable = peak_tie_displacement(
+        &scene(below, stop, EXPLICIT_JACOBI, &pad, "", ""),
+        &format!("stab-{tag}-below"),
+    );
+    let unstable = peak_tie_displacement(
+        &scene(above, stop, EXPLICIT_JACOBI, &pad, "", ""),
+        &format!("stab-{tag}-above"),
+    );
+    let iterative = peak_tie_displacement(
+        &scene(above, stop, ITERATIVE_JACOBI, &pad, "", ""),
+        &format!("stab-{tag}-iterative"),
+    );
+    eprintln!(
+        "c_p = {c_p:e}: predicted {predicted:.3e} s; reference peak {reference:.4e} m; explicit at {below:.3e} s: {stable:?}; at {above:.3e} s: {unstable:?}; iterative at {above:.3e} s: {iterative:?}"
+    );
+    let stable = stable.expect("explicit Jacobi below the predicted limit must run");
+    assert!(
+        (stable / reference - 1.0).abs() < 0.05,
+        "below the limit: peak {stable} vs {reference}"
+    );
+    match unstable {
+        Ok(peak) => assert!(peak > 10.0 * reference, "above the limit: peak {peak}"),
+        Err(message) => assert!(
+            message.contains("non-finite") || message.contains("Discard"),
+            "{message}"
+        ),
+    }
+    let iterative = iterative.expect("iterative Jacobi at the explicit failing step must run");
+    assert!(
+        (iterative / reference - 1.0).abs() < 0.05,
+        "iterative: peak {iterative} vs {reference}"
+    );
+}
+
+#[test]
+fn explicit_jacobi_goes_unstable_above_the_predicted_step_and_iterative_stays_stable() {
+    check_limit(PAD_DAMPING, "cp1");
+}
+
+#[test]
+fn explicit_jacobi_limit_scales_as_one_over_pad_damping() {
+    check_limit(0.5 * PAD_DAMPING, "cp05");
+    check_limit(2.0 * PAD_DAMPING, "cp2");
+}
