@@ -85,6 +85,8 @@ pub struct CalibrationPoint {
 pub struct Calibration {
     /// Runs.
     pub points: Vec<CalibrationPoint>,
+    /// Stiffnesses whose run the engine could not complete (N/m).
+    pub failed: Vec<f64>,
     /// Fit K_full = intercept + slope · k_n (N/m, −).
     pub intercept: f64,
     /// Slope of the fit (−).
@@ -133,6 +135,7 @@ pub fn calibrate(
 ) -> Result<Calibration, AssemblyError> {
     let factor = similarity_factor(a);
     let mut points = Vec::new();
+    let mut failed = Vec::new();
     for &k in ks {
         let mut sim = Sim::new(
             a.clone(),
@@ -142,7 +145,17 @@ pub fn calibrate(
             },
         )?;
         let t0 = std::time::Instant::now();
-        let (f, u) = run_pulse(&mut sim, pulse)?;
+        let (f, u) = match run_pulse(&mut sim, pulse) {
+            Ok(x) => x,
+            Err(e) => {
+                // a run the engine could not complete (see Sim::advance) is reported and left out
+                progress(&format!(
+                    "k_n {k:.3e} N/m: run failed, left out of the fit: {e}"
+                ));
+                failed.push(k);
+                continue;
+            }
+        };
         let stiffness = f / u;
         let p = CalibrationPoint {
             k_n: k,
@@ -162,7 +175,13 @@ pub fn calibrate(
         &points.iter().map(|p| p.k_n).collect::<Vec<_>>(),
         &points.iter().map(|p| p.stiffness_full).collect::<Vec<_>>(),
     );
+    if points.len() < 2 {
+        return Err(AssemblyError::Invalid(format!(
+            "calibration needs two completed runs; failed: {failed:?}"
+        )));
+    }
     Ok(Calibration {
+        failed,
         points,
         intercept,
         slope,

@@ -201,14 +201,15 @@ impl Sim {
     /// contact's plane cache can miss the minimum-overlap axis, so that an overlap jumps to
     /// centimetres in one step without motion; the engine then stops with `Unstable`. The step
     /// is retried from its start with the plane caches of the offending body's pairs cleared
-    /// (forcing the exhaustive search), up to 4 times, the last two with 2× finer engine steps.
+    /// (forcing the exhaustive search; from the third attempt the caches of all pairs), up to 6
+    /// times, the last three with 2× and 4× finer engine steps.
     /// Deterministic, so rollback stays exact; [`Sim::retries`] counts the retries. After a
     /// final failure the state is back at the start of the step.
     pub fn advance(&mut self, h: f64, f0: f64, slope: f64) -> Result<(), AssemblyError> {
         let mut start = self.current_state();
         let clock = self.clock.clone();
         let mut result = self.advance_with(h, f0, slope, 1);
-        for refine in [1, 1, 2, 2] {
+        for (attempt, refine) in [1, 1, 1, 2, 2, 4].into_iter().enumerate() {
             let body = match &result {
                 Err(AssemblyError::Engine {
                     source: dem::DemError::Unstable { body, .. },
@@ -217,10 +218,11 @@ impl Sim {
                 _ => return result,
             };
             self.retries += 1;
+            // first the offending body's pairs, from the third attempt on every pair
             for p in start
                 .pairs
                 .iter_mut()
-                .filter(|p| p.i == body || p.j == body)
+                .filter(|p| attempt >= 2 || p.i == body || p.j == body)
             {
                 p.history.plane = dem::narrow_phase::PlaneCache::default();
             }

@@ -126,6 +126,29 @@ fn static_load_reaction_equals_load_plus_weight() {
     );
     assert!((s.ballast_force_per_seat() + f).abs() < 0.01 * f.abs() + 0.01 * tie_weight);
     assert!(s.tie_displacement() < 0.0);
+    // consistent with the dynamic support stiffness of the calibration (results/calibration.csv,
+    // same assembly, k_n = 2 MN/m): the monotonic static load may be softer than the pulse, by
+    // less than 25 %
+    let csv = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("results/calibration.csv"),
+    )
+    .unwrap();
+    let k_dyn: f64 = csv
+        .lines()
+        .skip(1)
+        .map(|l| {
+            l.split(',')
+                .map(|x| x.parse::<f64>().unwrap())
+                .collect::<Vec<_>>()
+        })
+        .find(|r| (r[0] - 2e6).abs() < 1.0)
+        .map(|r| r[4])
+        .expect("k_n = 2e6 row");
+    let k_static = f / s.tie_displacement();
+    assert!(
+        (k_static / k_dyn - 1.0).abs() < 0.25,
+        "static {k_static:.4e} vs calibrated {k_dyn:.4e} N/m"
+    );
 }
 
 #[test]
