@@ -8,6 +8,7 @@ use master::system::System;
 use std::path::PathBuf;
 
 mod bench;
+mod work_precision;
 
 #[derive(Parser)]
 #[command(
@@ -74,6 +75,22 @@ enum Command {
         /// Skip the fmpy comparison.
         #[arg(long)]
         no_python: bool,
+    },
+    /// Work–precision sweep of the coupled lumped scene: wall time against error for macro
+    /// step, scheme, hold, predictor and tolerance (docs/work-precision.md).
+    WorkPrecision {
+        /// Base scene (units, connections, parameters are kept).
+        #[arg(long, default_value = "scenes/quick.toml")]
+        base: PathBuf,
+        /// Output folder (CSV, SVG plots, pareto.md, skip.md).
+        #[arg(long, default_value = "docs/work-precision")]
+        out: PathBuf,
+        /// Simulated window from 0 (s): 0.9 s = power car and first coach past crosstie 15.
+        #[arg(long, default_value_t = 0.9)]
+        stop: f64,
+        /// A few cases and steps only (smoke run).
+        #[arg(long)]
+        quick: bool,
     },
 }
 
@@ -154,6 +171,17 @@ fn main() -> Result<()> {
             steps,
             no_python,
         } => bench::run(fmu, steps, !no_python)?,
+        Command::WorkPrecision {
+            base,
+            out,
+            stop,
+            quick,
+        } => work_precision::run(work_precision::Options {
+            base,
+            out,
+            stop,
+            quick,
+        })?,
     }
     Ok(())
 }
