@@ -148,7 +148,7 @@ pub const VARIABLES: &[Variable] = table!(
 );
 
 /// The track unit: parameters, the current input, and the model once built.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Serialize, Deserialize)]
 pub struct TrackUnit {
     track: TrackParams,
     run: RunParams,
@@ -158,6 +158,33 @@ pub struct TrackUnit {
     start_time: f64,
     f_a: f64,
     model: Option<TrainTrackModel>,
+}
+
+impl Clone for TrackUnit {
+    fn clone(&self) -> TrackUnit {
+        TrackUnit {
+            track: self.track.clone(),
+            run: self.run.clone(),
+            train: self.train.clone(),
+            irregularity_file: self.irregularity_file.clone(),
+            resources: self.resources.clone(),
+            start_time: self.start_time,
+            f_a: self.f_a,
+            model: self.model.clone(),
+        }
+    }
+
+    /// Field-wise (FMU state get/set): the model copies only its state vectors in place.
+    fn clone_from(&mut self, source: &TrackUnit) {
+        self.track.clone_from(&source.track);
+        self.run.clone_from(&source.run);
+        self.train.clone_from(&source.train);
+        self.irregularity_file.clone_from(&source.irregularity_file);
+        self.resources.clone_from(&source.resources);
+        self.start_time = source.start_time;
+        self.f_a = source.f_a;
+        self.model.clone_from(&source.model);
+    }
 }
 
 impl TrackUnit {

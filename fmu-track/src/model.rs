@@ -96,7 +96,7 @@ struct Wheel {
 }
 
 /// The full state: the only thing that changes in time. Clone/serde give bit-exact save/restore.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrackState {
     /// Time t (s).
     pub t: f64,
@@ -115,6 +115,31 @@ pub struct TrackState {
 }
 
 /// Immutable part of the model: configuration and everything derived from it.
+impl Clone for TrackState {
+    fn clone(&self) -> TrackState {
+        TrackState {
+            t: self.t,
+            x: self.x.clone(),
+            v: self.v.clone(),
+            a_prev: self.a_prev.clone(),
+            dt_prev: self.dt_prev,
+            steps: self.steps,
+            liftoff_time: self.liftoff_time.clone(),
+        }
+    }
+
+    /// Field-wise, reusing the vectors' allocations (state save/restore without allocation).
+    fn clone_from(&mut self, source: &TrackState) {
+        self.t = source.t;
+        self.x.clone_from(&source.x);
+        self.v.clone_from(&source.v);
+        self.a_prev.clone_from(&source.a_prev);
+        self.dt_prev = source.dt_prev;
+        self.steps = source.steps;
+        self.liftoff_time.clone_from(&source.liftoff_time);
+    }
+}
+
 #[derive(Clone, Debug)]
 struct System {
     config: ModelConfig,
@@ -134,10 +159,24 @@ struct System {
     n_state: usize,
 }
 
-#[derive(Clone, Debug, Default)]
+#[derive(Debug, Default)]
 struct Scratch {
     acc: Vec<f64>,
     wheel_force: Vec<f64>,
+}
+
+impl Clone for Scratch {
+    fn clone(&self) -> Scratch {
+        Scratch {
+            acc: self.acc.clone(),
+            wheel_force: self.wheel_force.clone(),
+        }
+    }
+
+    fn clone_from(&mut self, source: &Scratch) {
+        self.acc.clone_from(&source.acc);
+        self.wheel_force.clone_from(&source.wheel_force);
+    }
 }
 
 /// The train–track model. See the module docs for conventions.
@@ -146,12 +185,34 @@ struct Scratch {
 /// the derived matrices deterministically, so a restored model continues bit for bit. (The
 /// configuration goes as TOML because the train's tagged enum needs a self-describing format,
 /// while the state must travel through compact binary formats such as postcard.)
-#[derive(Clone, Debug, Serialize, Deserialize)]
+///
+/// The immutable part (configuration, rail matrices, cars) is shared behind an `Arc`: a clone
+/// (an FMU state) copies only the state vectors, and `clone_from` between clones of one model
+/// copies them in place without allocating.
+#[derive(Debug, Serialize, Deserialize)]
 #[serde(into = "ModelWire", try_from = "ModelWire")]
 pub struct TrainTrackModel {
-    sys: System,
+    sys: std::sync::Arc<System>,
     state: TrackState,
     scratch: Scratch,
+}
+
+impl Clone for TrainTrackModel {
+    fn clone(&self) -> TrainTrackModel {
+        TrainTrackModel {
+            sys: self.sys.clone(),
+            state: self.state.clone(),
+            scratch: self.scratch.clone(),
+        }
+    }
+
+    fn clone_from(&mut self, source: &TrainTrackModel) {
+        if !std::sync::Arc::ptr_eq(&self.sys, &source.sys) {
+            self.sys = source.sys.clone();
+        }
+        self.state.clone_from(&source.state);
+        self.scratch.clone_from(&source.scratch);
+    }
 }
 
 /// Serialised form of [`TrainTrackModel`].
@@ -433,7 +494,7 @@ impl TrainTrackModel {
                 acc: vec![0.0; n],
                 wheel_force: vec![0.0; sys.wheels.len()],
             },
-            sys,
+            sys: std::sync::Arc::new(sys),
             state,
         })
     }
