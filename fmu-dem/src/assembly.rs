@@ -428,6 +428,34 @@ pub fn equilibrium_measures(world: &World, particles: usize) -> (f64, f64) {
     (ke / particles.max(1) as f64, num / den.max(1e-300))
 }
 
+/// Runs `steps` steps in chunks of at most 500; a chunk that stops with `Unstable` is redone from
+/// its start with every contact's plane cache cleared (workaround for the engine's occasional
+/// overlap jumps, see docs/fmu-dem.md), at most 5 times per chunk. Deterministic.
+pub fn run_robust(world: &mut World, steps: u64) -> Result<(), DemError> {
+    let mut left = steps;
+    while left > 0 {
+        let k = left.min(500);
+        let start = world.clone_state();
+        let mut result = world.run(k);
+        let mut tries = 0;
+        while let Err(DemError::Unstable { .. }) = result {
+            if tries == 5 {
+                break;
+            }
+            tries += 1;
+            let mut s = start.clone();
+            for p in s.pairs.iter_mut() {
+                p.history.plane = dem::narrow_phase::PlaneCache::default();
+            }
+            world.restore(s)?;
+            result = world.run(k);
+        }
+        result?;
+        left -= k;
+    }
+    Ok(())
+}
+
 /// Steps with local damping until both equilibrium thresholds hold or `max_time` passes.
 /// Returns (settled, KE per particle, unbalanced ratio).
 fn settle_until(
@@ -440,7 +468,7 @@ fn settle_until(
     let t0 = world.time();
     let chunk = ((0.005 / world.config().time_step).ceil() as u64).max(1);
     loop {
-        world.run(chunk)?;
+        run_robust(world, chunk)?;
         let (ke, ub) = equilibrium_measures(world, particles);
         let ok = ke <= spec.kinetic_energy_per_particle && ub <= spec.unbalanced_ratio;
         let t = world.time() - t0;
@@ -640,9 +668,7 @@ impl Assembly {
             let h = cz + layer_height - top;
             let v0 = spec.launch_speed;
             let fall = ((v0 * v0 + 2.0 * 9.81 * h).sqrt() - v0) / 9.81 + 0.05;
-            world
-                .run((fall / time_step).ceil() as u64)
-                .map_err(eng("deposition"))?;
+            run_robust(&mut world, (fall / time_step).ceil() as u64).map_err(eng("deposition"))?;
             world
                 .set_local_damping(spec.local_damping)
                 .map_err(eng("deposition"))?;

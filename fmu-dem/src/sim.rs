@@ -276,12 +276,11 @@ impl Sim {
                     })?;
             }
         }
-        let t_start = self.world_ref().time();
         if slope == 0.0 {
             if self.clock.applied != f0 {
                 self.set_seat_force(f0)?;
             }
-            self.run_with_probes(n, t_start)?;
+            self.run_with_probes(n)?;
             self.clock.applied = f0;
         } else {
             for k in 0..n {
@@ -289,14 +288,14 @@ impl Sim {
                 let f = f0 + slope * (k as f64 + 0.5) * sub;
                 self.set_seat_force(f)?;
                 self.clock.applied = f;
-                self.run_with_probes(1, t_start)?;
+                self.run_with_probes(1)?;
             }
         }
         Ok(())
     }
 
     /// Runs `n` steps, stopping at requested probe output times.
-    fn run_with_probes(&mut self, n: u64, _t_start: f64) -> Result<(), AssemblyError> {
+    fn run_with_probes(&mut self, n: u64) -> Result<(), AssemblyError> {
         let mut left = n;
         while left > 0 {
             let dt = self.world_ref().config().time_step;
