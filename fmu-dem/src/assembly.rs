@@ -429,27 +429,31 @@ pub fn equilibrium_measures(world: &World, particles: usize) -> (f64, f64) {
 }
 
 /// Runs `steps` steps in chunks of at most 500; a chunk that stops with `Unstable` is redone from
-/// its start with every contact's plane cache cleared (workaround for the engine's occasional
-/// overlap jumps, see docs/fmu-dem.md), at most 5 times per chunk. Deterministic.
+/// its start with every contact's plane cache cleared and the time step halved (twice as many
+/// steps; up to 1/8 of Δt): a workaround for the engine's occasional overlap jumps, see
+/// docs/fmu-dem.md. Deterministic.
 pub fn run_robust(world: &mut World, steps: u64) -> Result<(), DemError> {
+    let dt = world.config().time_step;
     let mut left = steps;
     while left > 0 {
         let k = left.min(500);
         let start = world.clone_state();
         let mut result = world.run(k);
-        let mut tries = 0;
+        let mut refine = 1;
         while let Err(DemError::Unstable { .. }) = result {
-            if tries == 5 {
+            if refine == 8 {
                 break;
             }
-            tries += 1;
+            refine *= 2;
             let mut s = start.clone();
             for p in s.pairs.iter_mut() {
                 p.history.plane = dem::narrow_phase::PlaneCache::default();
             }
             world.restore(s)?;
-            result = world.run(k);
+            world.set_time_step(dt / refine as f64)?;
+            result = world.run(k * refine);
         }
+        world.set_time_step(dt)?;
         result?;
         left -= k;
     }
