@@ -196,7 +196,6 @@ impl Sim {
     /// Advances by `h` s with the rail-seat force `f0 + slope·(t − t0)` (N per seat).
     /// `h` is split into `ceil(h/Δt)` equal engine steps.
     ///
-    ///
     /// Workaround for an engine defect: the polyhedron–polyhedron local search seeded by the
     /// contact's plane cache can miss the minimum-overlap axis, so that an overlap jumps to
     /// centimetres in one step without motion; the engine then stops with `Unstable`. The step
