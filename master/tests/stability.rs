@@ -267,3 +267,170 @@ fn explicit_jacobi_limit_scales_as_one_over_pad_damping() {
     check_limit(0.5 * PAD_DAMPING, "cp05");
     check_limit(2.0 * PAD_DAMPING, "cp2");
 }
+
+/// Every value in the CSV the run left on disk (`<run dir>/out/results.csv`) is finite.
+fn csv_on_disk_is_finite(name: &str) -> usize {
+    let path = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("runs")
+        .join(name)
+        .join("out")
+        .join("results.csv");
+    let (_, rows) = master::output::read_csv(&path).unwrap();
+    for r in &rows {
+        assert!(
+            r.iter().all(|x| x.is_finite()),
+            "{name}: non-finite value on disk"
+        );
+    }
+    rows.len()
+}
+
+const BASE_COUPLING: &str = "scheme = \"jacobi\"\niterative = true\nhold = \"first\"\nmax_iterations = 50\nacceleration = { method = \"constant\", omega = 0.35 }\n[[coupling.tolerance]]\nvariable = \"*\"\nabsolute = 100.0";
+
+#[test]
+fn stiffness_extremes_either_converge_or_stop_with_a_diagnostic() {
+    if common::track().is_none() {
+        eprintln!("NOT YET: no track.fmu; test skipped");
+        return;
+    }
+    let k_b = 1.2e8;
+    for (sp, sb) in [
+        (0.1, 1.0),
+        (100.0, 1.0),
+        (1.0, 0.1),
+        (1.0, 100.0),
+        (0.1, 0.1),
+        (100.0, 100.0),
+    ] {
+        let name = format!("stiff-kp{sp}-kb{sb}");
+        let text = scene(
+            1e-4,
+            0.3,
+            BASE_COUPLING,
+            &format!("k_p = {:?}", PAD_STIFFNESS * sp),
+            "",
+            &format!("k_b = {:?}", k_b * sb),
+        );
+        let outcome = peak_tie_displacement(&text, &name);
+        let rows = csv_on_disk_is_finite(&name);
+        eprintln!("k_p x{sp}, k_b x{sb}: {outcome:?}, {rows} finite CSV rows on disk");
+        match outcome {
+            Ok(peak) => {
+                assert_eq!(rows, 3001, "{name}: every step on disk");
+                assert!(peak < 0.02, "{name}: converged run, tie peak {peak}");
+            }
+            Err(message) => assert!(
+                message.contains("no convergence")
+                    || message.contains("non-finite")
+                    || message.contains("Discard"),
+                "{name}: {message}"
+            ),
+        }
+    }
+}
+
+/// Critical speed of the rail on the series support (massless Winkler foundation),
+/// `v_cr = (4 k EI / m²)^¼` (parameters.md §4), with `k` the series stiffness of pad, ballast and
+/// subgrade per rail seat divided by the tie spacing (N/m²).
+fn critical_speed() -> f64 {
+    let seat = 1.0 / (1.0 / PAD_STIFFNESS + 1.0 / 1.2e8 + 1.0 / 7.75e7);
+    let k = seat / SPACING;
+    let ei = 2.059e11 * 3.217e-5;
+    (4.0 * k * ei / (RAIL_MASS * RAIL_MASS)).powf(0.25)
+}
+
+/// Track length of the speed sweep (ties; coupled at the middle).
+const TIES: usize = 120;
+
+#[test]
+fn moving_load_amplification_grows_with_speed_to_0_7_and_stays_bounded_to_0_9_critical() {
+    if common::track().is_none() {
+        eprintln!("NOT YET: no track.fmu; test skipped");
+        return;
+    }
+    let v_cr = critical_speed();
+    let mut amplification = Vec::new();
+    let mut slow = None;
+    for alpha in [0.1, 0.3, 0.5, 0.7, 0.75, 0.8, 0.85, 0.9] {
+        let v = alpha * v_cr;
+        // the first bogie of the power car (axles 0 and 2.73 m) past the coupled crosstie + 3 m
+        let x_tie = TIES as f64 / 2.0 * SPACING;
+        let stop = (x_tie + 2.73 + 3.0) / v;
+        let name = format!("speed-{alpha}");
+        let text = scene(
+            1e-4,
+            stop,
+            BASE_COUPLING,
+            "",
+            &format!(", train = \"acela-moving-loads\", speed = {v:?}, n_ties = {TIES}"),
+            "",
+        )
+        .replace("coupled_tie = 15", &format!("coupled_tie = {}", TIES / 2))
+        .replace(
+            "variable = \"pad.F_tie\"",
+            "variable = \"pad.F_tie\"\n[[output.record]]\nvariable = \"track.u_r\"",
+        );
+        let (headers, rows, _, _) = common::run_text(&text, &name, RunOptions::default())
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let col = headers.iter().position(|h| h == "track.u_r").unwrap();
+        let peak = rows.iter().map(|r| r[col].abs()).fold(0.0, f64::max);
+        assert!(rows.iter().all(|r| r[col].is_finite()));
+        let base = *slow.get_or_insert(peak);
+        // Fryba (1972), undamped beam on a Winkler foundation, steady state: w(0) / w_static =
+        // 1 / sqrt(1 − α²)
+        let fryba = 1.0 / (1.0 - alpha * alpha).sqrt();
+        eprintln!(
+            "v = {alpha} v_cr = {v:.1} m/s (v_cr = {v_cr:.1} m/s): peak rail deflection {peak:.4e} m, ratio to 0.1 v_cr {:.3}, Fryba 1/sqrt(1-a^2) {fryba:.3}",
+            peak / base
+        );
+        amplification.push(peak / base);
+    }
+    // The trend of Fryba's massless-foundation solution holds up to 0.7 v_cr (first four
+    // speeds; measured within 5 % of 1/sqrt(1 − α²)); above, the coupled track's amplification
+    // falls again (1.33 at 0.7, 1.09 at 0.9 v_cr, unexplained: docs/stability.md), so only
+    // boundedness is asserted there.
+    for w in amplification[..4].windows(2) {
+        assert!(
+            w[1] > w[0],
+            "amplification must grow with speed: {amplification:?}"
+        );
+    }
+    assert!(
+        amplification.iter().all(|&a| a < 10.0),
+        "bounded: {amplification:?}"
+    );
+}
+
+#[test]
+fn unit_failing_mid_run_keeps_every_completed_row_on_disk() {
+    if common::track().is_none() {
+        eprintln!("NOT YET: no track.fmu; test skipped");
+        return;
+    }
+    // explicit Jacobi at 1.3 h*: the track reports its non-finite state with fmi2Discard mid-run
+    let name = "fault-mid-run";
+    let text = scene(
+        1.3 * predicted_limit(PAD_DAMPING),
+        0.6,
+        EXPLICIT_JACOBI,
+        "",
+        "",
+        "",
+    );
+    let message = common::run_text(&text, name, RunOptions::default())
+        .map(|_| ())
+        .expect_err("must fail")
+        .to_string();
+    eprintln!("{message}");
+    assert!(message.contains("unit 'track'"), "{message}");
+    assert!(message.contains("fmi2Discard"), "{message}");
+    assert!(message.contains("non-finite"), "{message}");
+    let step: usize = message
+        .split("(macro step ")
+        .nth(1)
+        .and_then(|s| s.split(',').next())
+        .and_then(|s| s.trim().parse().ok())
+        .expect("macro step in the message");
+    // rows t = 0 .. (step − 1) h: the initial row and every completed step
+    assert_eq!(csv_on_disk_is_finite(name), step);
+}
