@@ -267,6 +267,9 @@ pub struct AssemblyChecks {
     pub max_overlap_ratio: f64,
     /// Achieved gradation (by mass).
     pub gradation: GradationSummary,
+    /// Achieved passing by mass at the AREMA sieves 25.4, 38.1, 50.8, 63.5 mm × size scale:
+    /// (sieve m, fraction passing).
+    pub passing: Vec<(f64, f64)>,
     /// Mean angularity index of the particles, our convex-outline scale (°).
     pub mean_angularity: f64,
     /// Mean flat-and-elongated ratio (−).
@@ -1024,7 +1027,16 @@ impl Assembly {
         }
         let sizes: Vec<f64> = self.particles.iter().map(|p| p.size).collect();
         let masses: Vec<f64> = (0..n).map(|b| w.body(b).mass).collect();
-        let gradation = Gradation::from_particles(&sizes, &masses).summary();
+        let curve = Gradation::from_particles(&sizes, &masses);
+        let gradation = curve.summary();
+        let passing = [0.0254, 0.0381, 0.0508, 0.0635]
+            .iter()
+            .map(|d| {
+                let a = d * self.spec.size_scale;
+                let m: f64 = (0..n).filter(|&b| sizes[b] <= a).map(|b| masses[b]).sum();
+                (a, m / masses.iter().sum::<f64>())
+            })
+            .collect();
         let ai: Vec<f64> = self
             .particles
             .iter()
@@ -1040,6 +1052,7 @@ impl Assembly {
             porosity,
             max_overlap_ratio: max_overlap,
             gradation,
+            passing,
             mean_angularity: ai.iter().sum::<f64>() / n.max(1) as f64,
             mean_flat_elongated: fer.iter().sum::<f64>() / n.max(1) as f64,
             max_flat_elongated: fer.iter().fold(0.0, |a: f64, &b| a.max(b)),
