@@ -234,9 +234,10 @@ impl ShapeClass {
 
 /// Ratio between our convex-outline AI and the UIUC imaging AI of the seed paper.
 ///
-/// On the measure of this module the AI of any convex outline is bounded (a square through its
-/// corners gives 480°, a triangle 510°), and random convex polyhedra with FER ≤ 3 reach 400° only
-/// in their top 1 % (measured on 20,000 candidates: median 275°, 99 % 393°, 99.9 % 424°). The
+/// On the measure of this module the AI of a convex outline is bounded (the exterior angles of
+/// both 24-gons sum to 360°, so Σ|Δ| ≤ 720° before binning; a square through its corners gives
+/// 480°), and random convex candidates reach 400° only in their top 1 % (20,000 candidates:
+/// median 275°, 99 % 393°, 99.9 % 424°). The
 /// seed's 570° comes from outlines of real ballast, whose fine concavities a convex polyhedron
 /// cannot have. We therefore keep the *ratios* of the seed's three classes and place the most
 /// angular class at 400° on our scale: 0.70 × (570, 448, 390) = (399, 314, 273)°, mean
