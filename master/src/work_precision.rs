@@ -511,7 +511,7 @@ pub fn run(opts: Options) -> Result<()> {
                     let status = if errors.iter().all(|e| e.0 < 1.0) {
                         "ok".to_string()
                     } else {
-                        "unstable (error > peak)".to_string()
+                        "inaccurate (a peak error >= 100 %; stops the sweep of this case)".to_string()
                     };
                     Row {
                         case: case.clone(),
@@ -554,10 +554,26 @@ pub fn run(opts: Options) -> Result<()> {
     }
 
     write_csv(&out.join("work-precision.csv"), &rows)?;
-    plots(&out, &rows)?;
+    plots(
+        &out,
+        &rows,
+        "",
+        "worst peak error (u_tie, a_tie, F_tie)",
+        Row::worst,
+    )?;
+    plots(&out, &rows, "-u_tie", "peak error of u_tie", |r| {
+        r.errors[0].0
+    })?;
     let mut md = String::new();
     writeln!(md, "Reference convergence:\n\n{check}")?;
-    md.push_str(&pareto_table(&rows));
+    md.push_str(&pareto_table(
+        &rows,
+        "worst peak error of u_tie, a_tie, F_tie",
+        Row::worst,
+    ));
+    md.push_str(&pareto_table(&rows, "peak error of u_tie", |r| {
+        r.errors[0].0
+    }));
     std::fs::write(out.join("pareto.md"), &md)?;
     println!("{md}");
 
@@ -607,9 +623,15 @@ fn write_csv(path: &Path, rows: &[Row]) -> Result<()> {
     Ok(())
 }
 
-/// One log–log SVG per family (log10 wall time against log10 worst peak error; one curve per
-/// case through its macro steps), plus `all.svg`.
-fn plots(out: &Path, rows: &[Row]) -> Result<()> {
+/// One log–log SVG per family (log10 wall time against log10 of `metric`; one curve per case
+/// through its macro steps), plus `all`; files `<family><suffix>.svg`.
+fn plots(
+    out: &Path,
+    rows: &[Row],
+    suffix: &str,
+    what: &str,
+    metric: impl Fn(&Row) -> f64,
+) -> Result<()> {
     let mut families: Vec<&str> = rows.iter().map(|r| r.case.family).collect();
     families.dedup();
     families.push("all");
@@ -630,7 +652,7 @@ fn plots(out: &Path, rows: &[Row]) -> Result<()> {
                 (
                     l.to_string(),
                     pts.iter().map(|r| r.wall.log10()).collect(),
-                    pts.iter().map(|r| r.worst().log10()).collect(),
+                    pts.iter().map(|r| metric(r).log10()).collect(),
                 )
             })
             .collect();
@@ -647,10 +669,10 @@ fn plots(out: &Path, rows: &[Row]) -> Result<()> {
             .flat_map(|(_, x, y)| x.iter().copied().zip(y.iter().copied()))
             .collect();
         figures::lines(
-            &out.join(format!("{family}.svg")),
-            &format!("work-precision: {family} (points: macro steps)"),
+            &out.join(format!("{family}{suffix}.svg")),
+            &format!("work-precision: {family}, {what} (points: macro steps)"),
             "log10 wall time of the loop (s)",
-            "log10 worst peak error (u_tie, a_tie, F_tie) / peak",
+            &format!("log10 {what} / peak"),
             &curves,
             &markers,
             &[],
@@ -659,17 +681,18 @@ fn plots(out: &Path, rows: &[Row]) -> Result<()> {
     Ok(())
 }
 
-/// Markdown table of the Pareto front (worst peak error against wall time).
-fn pareto_table(rows: &[Row]) -> String {
+/// Markdown table of the Pareto front of `error` against wall time.
+fn pareto_table(rows: &[Row], title: &str, error: impl Fn(&Row) -> f64) -> String {
     let mut ok: Vec<&Row> = rows.iter().filter(|r| r.ok()).collect();
     ok.sort_by(|a, b| a.wall.total_cmp(&b.wall));
     let mut front: Vec<&Row> = Vec::new();
     for r in ok {
-        if front.last().is_none_or(|f| r.worst() < f.worst()) {
+        if front.last().is_none_or(|f| error(r) < error(f)) {
             front.push(r);
         }
     }
-    let mut s = String::from(
+    let mut s = format!("\nPareto front, {title}:\n\n");
+    s.push_str(
         "| case | h (s) | wall (s) | iterations/step | peak err u_tie | a_tie | F_tie | RMS err u_tie | a_tie | F_tie |\n|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in front {
