@@ -511,7 +511,8 @@ pub fn run(opts: Options) -> Result<()> {
                     let status = if errors.iter().all(|e| e.0 < 1.0) {
                         "ok".to_string()
                     } else {
-                        "inaccurate (a peak error >= 100 %; stops the sweep of this case)".to_string()
+                        "inaccurate (a peak error >= 100 %; stops the sweep of this case)"
+                            .to_string()
                     };
                     Row {
                         case: case.clone(),
