@@ -209,12 +209,15 @@ fn peak_tie_displacement(text: &str, name: &str) -> Result<f64, String> {
 /// Stable: the run finishes with the tie peak within 5 % of the reference; unstable: the master
 /// stops with an error or the peak exceeds ten times the reference.
 fn check_limit(c_p: f64, tag: &str) {
+    check_limit_of(EXPLICIT_JACOBI, predicted_limit(c_p), c_p, 0.6, tag);
+}
+
+/// [`check_limit`] for a given explicit scheme, predicted limit and window.
+fn check_limit_of(explicit: &str, predicted: f64, c_p: f64, stop: f64, tag: &str) {
     if common::track().is_none() {
         eprintln!("NOT YET: no track.fmu; test skipped");
         return;
     }
-    let predicted = predicted_limit(c_p);
-    let stop = 0.6;
     let pad = format!("c_p = {c_p:?}");
     let reference = peak_tie_displacement(
         &scene(1e-4, stop, ITERATIVE_JACOBI, &pad, "", ""),
@@ -224,11 +227,11 @@ fn check_limit(c_p: f64, tag: &str) {
     let below = 0.7 * predicted;
     let above = 1.3 * predicted;
     let stable = peak_tie_displacement(
-        &scene(below, stop, EXPLICIT_JACOBI, &pad, "", ""),
+        &scene(below, stop, explicit, &pad, "", ""),
         &format!("stab-{tag}-below"),
     );
     let unstable = peak_tie_displacement(
-        &scene(above, stop, EXPLICIT_JACOBI, &pad, "", ""),
+        &scene(above, stop, explicit, &pad, "", ""),
         &format!("stab-{tag}-above"),
     );
     let iterative = peak_tie_displacement(
@@ -260,6 +263,30 @@ fn check_limit(c_p: f64, tag: &str) {
 #[test]
 fn explicit_jacobi_goes_unstable_above_the_predicted_step_and_iterative_stays_stable() {
     check_limit(PAD_DAMPING, "cp1");
+}
+
+/// Explicit Gauss–Seidel (track first): only the rail side lags; for the pad damper between two
+/// free masses the relative velocity is multiplied by `(1 − c_p h/m_r)(1 − c_p h/M_s)` per step,
+/// which exceeds 1 for `h > (m_r + M_s) / c_p` (docs/stability.md).
+fn predicted_gauss_seidel_limit(c_p: f64) -> f64 {
+    (RAIL_MASS * SPACING + TIE_MASS) / c_p
+}
+
+const EXPLICIT_GAUSS_SEIDEL: &str =
+    "scheme = \"gauss-seidel\"\niterative = false\nhold = \"zero\"\norder = [\"track\", \"support\"]";
+
+#[test]
+fn explicit_gauss_seidel_goes_unstable_above_total_mass_over_pad_damping() {
+    for (scale, tag) in [(1.0, "gs1"), (2.0, "gs2")] {
+        let c_p = PAD_DAMPING * scale;
+        check_limit_of(
+            EXPLICIT_GAUSS_SEIDEL,
+            predicted_gauss_seidel_limit(c_p),
+            c_p,
+            0.9,
+            tag,
+        );
+    }
 }
 
 #[test]
