@@ -508,11 +508,19 @@ pub fn polyhedron_polyhedron(
             &mut best,
         );
         // A pair that was apart is confirmed touching only by the exhaustive search (contact
-        // birth); a separating axis found locally is proof enough of separation.
-        if !cache.touching && !(best.overlap < 0.0) {
+        // birth); a separating axis found locally is proof enough of separation. A touching
+        // result of the local search is kept only when it is a local minimum of δ(n) (the
+        // foot of the origin on the Minkowski facet lies in the facet): an edge–edge axis of
+        // nearly parallel edges turns much faster than the bodies, so the new optimal feature
+        // can lie outside the ε band of the cached normal, leaving no candidate or only a
+        // poor one; then the exhaustive search decides.
+        if !(best.overlap < 0.0)
+            && (!cache.touching
+                || best.feature == Feature::None
+                || !is_local_minimum(a, pa, b, pb, &best))
+        {
             best = Best::new();
             full_search(a, pa, &mut fa, b, pb, &mut fb, &mut best);
-            if best.overlap > 0.0 {}
         }
     } else {
         full_search(a, pa, &mut fa, b, pb, &mut fb, &mut best);
@@ -541,6 +549,126 @@ pub fn polyhedron_polyhedron(
         point: point - n * (n.dot(point) - mid),
         patch,
     })
+}
+
+/// Relative tolerance of the local-minimum certificate (support ties, foot on a boundary).
+const CERT_TOL: f64 = 1e-9;
+
+/// Whether the common plane in `best` is a local minimum of `δ(n)` over unit `n`, i.e. the
+/// projection of the origin onto the plane of the Minkowski-difference facet `F` with normal
+/// `n*` lies in `F` (the directional derivative of `δ` at `n*` along a tangent `t` is
+/// `max_{p∈F} p·t`, non-negative for every `t` exactly then).
+/// - edge–edge: `F = e_A ⊖ e_B`, so the closest points of the two edge lines must lie on both
+///   segments;
+/// - face of A: `F = face_A ⊖ S_B(n*)` with `S_B` the support set of B; the tangential
+///   projections of the face and of `S_B` must intersect (2-D separating-axis test); likewise
+///   for a face of B.
+///
+/// Support ties are taken within `CERT_TOL · (r_A + r_B)`, which bounds the error of an
+/// accepted plane by twice that. Near-parallel edges (ill-conditioned closest points) are
+/// never certified.
+fn is_local_minimum(
+    a: &ConvexPolyhedron,
+    pa: &Pose,
+    b: &ConvexPolyhedron,
+    pb: &Pose,
+    best: &Best,
+) -> bool {
+    let len = a.bounding_radius * pa.s + b.bounding_radius * pb.s;
+    match best.feature {
+        Feature::Edges(ea, eb) => {
+            let e1 = &a.edges[ea as usize];
+            let e2 = &b.edges[eb as usize];
+            let p0 = pa.to_world(a.vertices[e1.a as usize]);
+            let d1 = pa.to_world(a.vertices[e1.b as usize]) - p0;
+            let q0 = pb.to_world(b.vertices[e2.a as usize]);
+            let d2 = pb.to_world(b.vertices[e2.b as usize]) - q0;
+            let r = p0 - q0;
+            let (aa, bb, ee) = (d1.dot(d1), d1.dot(d2), d2.dot(d2));
+            let (c, f) = (d1.dot(r), d2.dot(r));
+            let den = aa * ee - bb * bb;
+            if !(den > 1e-8 * aa * ee) {
+                return false;
+            }
+            let s = (bb * f - c * ee) / den;
+            let t = (aa * f - bb * c) / den;
+            let lo = -CERT_TOL;
+            let hi = 1.0 + CERT_TOL;
+            s >= lo && s <= hi && t >= lo && t <= hi
+        }
+        Feature::FaceA(f) => face_is_local_minimum(a, pa, f as usize, best.normal, b, pb, len),
+        Feature::FaceB(g) => face_is_local_minimum(b, pb, g as usize, -best.normal, a, pa, len),
+        _ => false,
+    }
+}
+
+/// See `is_local_minimum`: face `rf` of `refp` with outward world normal `n` against the
+/// support set of `inc` along `−n`.
+fn face_is_local_minimum(
+    refp: &ConvexPolyhedron,
+    pr: &Pose,
+    rf: usize,
+    n: Vec3,
+    inc: &ConvexPolyhedron,
+    pi: &Pose,
+    len: f64,
+) -> bool {
+    let nl = pi.r.tr_mul_vec(n);
+    let mut dmin = f64::INFINITY;
+    for v in &inc.vertices {
+        dmin = dmin.min(nl.dot(*v));
+    }
+    let tie = dmin + CERT_TOL * len / pi.s;
+    let mut sup = [Vec3::ZERO; MAX_FACE_VERTICES];
+    let mut ns = 0;
+    for v in &inc.vertices {
+        if nl.dot(*v) <= tie && ns < sup.len() {
+            sup[ns] = pi.to_world(*v);
+            ns += 1;
+        }
+    }
+    let lp = refp.face_loop(rf);
+    let mut poly = [Vec3::ZERO; MAX_FACE_VERTICES];
+    for (k, &v) in lp.iter().enumerate() {
+        poly[k] = pr.to_world(refp.vertices[v as usize]);
+    }
+    let poly = &poly[..lp.len()];
+    let sup = &sup[..ns];
+    let tol = CERT_TOL * len;
+    // intervals of both sets on the in-plane axis `s` overlap (within `tol · |s|`)
+    let overlap_on = |s: Vec3| {
+        let sn = s.norm();
+        if !(sn > 0.0) {
+            return true;
+        }
+        let (mut lo1, mut hi1) = (f64::INFINITY, f64::NEG_INFINITY);
+        for p in poly {
+            let d = s.dot(*p);
+            lo1 = lo1.min(d);
+            hi1 = hi1.max(d);
+        }
+        let (mut lo2, mut hi2) = (f64::INFINITY, f64::NEG_INFINITY);
+        for p in sup {
+            let d = s.dot(*p);
+            lo2 = lo2.min(d);
+            hi2 = hi2.max(d);
+        }
+        lo2 <= hi1 + tol * sn && lo1 <= hi2 + tol * sn
+    };
+    for k in 0..poly.len() {
+        let e = poly[if k + 1 == poly.len() { 0 } else { k + 1 }] - poly[k];
+        if !overlap_on(e.cross(n)) {
+            return false;
+        }
+    }
+    for i in 0..sup.len() {
+        for j in i + 1..sup.len() {
+            if !overlap_on((sup[j] - sup[i]).cross(n)) {
+                return false;
+            }
+        }
+    }
+    true
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -605,16 +733,31 @@ fn local_search(
     let d0 = n0.dot(pa.x) + pa.s * max_a - (n0.dot(pb.x) + pb.s * min_b);
     let eps_a = (LOCAL_SEARCH_EPS * a.bounding_radius * pa.s + d0.max(0.0)) / pa.s;
     let eps_b = (LOCAL_SEARCH_EPS * b.bounding_radius * pb.s + d0.max(0.0)) / pb.s;
+    // Touch band: the facet of the global minimum (δ* ≤ δ0 = δ(n0)) has points p_A, p_B on its
+    // features with p_A − p_B = δ* n*, so each of its features has a vertex within
+    // δ0 + δ* ≤ 2δ0 of its body's support plane along n0 (a linear function on a face or edge
+    // is largest at a vertex). A feature with any vertex in the touch band is a candidate,
+    // which makes the search exact for a penetrating pair whatever n0 is.
+    let touch_a = 2.0 * d0.max(0.0) / pa.s;
+    let touch_b = 2.0 * d0.max(0.0) / pb.s;
     let mut near_a = Bits::default();
     let mut near_b = Bits::default();
+    let mut hit_a = Bits::default();
+    let mut hit_b = Bits::default();
     for (k, d) in da.iter().enumerate().take(a.vertices.len()) {
         if *d >= max_a - eps_a {
             near_a.set(k);
+        }
+        if *d >= max_a - touch_a {
+            hit_a.set(k);
         }
     }
     for (k, d) in db.iter().enumerate().take(b.vertices.len()) {
         if *d <= min_b + eps_b {
             near_b.set(k);
+        }
+        if *d <= min_b + touch_b {
+            hit_b.set(k);
         }
     }
     // the cached feature, re-evaluated in the current pose
@@ -640,10 +783,13 @@ fn local_search(
     let all_near = |p: &ConvexPolyhedron, f: usize, near: &Bits| {
         p.face_loop(f).iter().all(|&v| near.get(v as usize))
     };
+    let any_hit = |p: &ConvexPolyhedron, f: usize, hit: &Bits| {
+        p.face_loop(f).iter().any(|&v| hit.get(v as usize))
+    };
     for f in 0..a.faces.len() {
         if Feature::FaceA(f as u16) != cached
-            && a.faces[f].normal.dot(na) > 0.0
-            && all_near(a, f, &near_a)
+            && ((a.faces[f].normal.dot(na) > 0.0 && all_near(a, f, &near_a))
+                || any_hit(a, f, &hit_a))
         {
             let n = fa.get(f);
             let (d, n) = face_a_overlap(a, pa, b, pb, f, n);
@@ -652,8 +798,8 @@ fn local_search(
     }
     for g in 0..b.faces.len() {
         if Feature::FaceB(g as u16) != cached
-            && b.faces[g].normal.dot(nb) < 0.0
-            && all_near(b, g, &near_b)
+            && ((b.faces[g].normal.dot(nb) < 0.0 && all_near(b, g, &near_b))
+                || any_hit(b, g, &hit_b))
         {
             let n = fb.get(g);
             let (d, n) = face_b_overlap(a, pa, b, pb, g, n);
@@ -663,7 +809,10 @@ fn local_search(
     let mut list_ea = [0u16; 3 * MAX_VERTICES];
     let mut n_ea = 0;
     for (e, edge) in a.edges.iter().enumerate() {
-        if near_a.get(edge.a as usize) && near_a.get(edge.b as usize) {
+        if (near_a.get(edge.a as usize) && near_a.get(edge.b as usize))
+            || hit_a.get(edge.a as usize)
+            || hit_a.get(edge.b as usize)
+        {
             list_ea[n_ea] = e as u16;
             n_ea += 1;
         }
@@ -671,7 +820,10 @@ fn local_search(
     let mut list_eb = [0u16; 3 * MAX_VERTICES];
     let mut n_eb = 0;
     for (e, edge) in b.edges.iter().enumerate() {
-        if near_b.get(edge.a as usize) && near_b.get(edge.b as usize) {
+        if (near_b.get(edge.a as usize) && near_b.get(edge.b as usize))
+            || hit_b.get(edge.a as usize)
+            || hit_b.get(edge.b as usize)
+        {
             list_eb[n_eb] = e as u16;
             n_eb += 1;
         }
