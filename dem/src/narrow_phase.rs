@@ -12,7 +12,10 @@
 //!   below; if it finds no separating axis, the exhaustive search decides (contact birth);
 //! - a touching pair: the cached feature plus the faces (edges) whose vertices (ends) all lie
 //!   within `ε = 0.02 r_bound + δ` of the support planes of the cached normal — every feature
-//!   that can become a support feature within one step;
+//!   that can become a support feature within one step; the result is kept only when it is a
+//!   local minimum of `δ` (the origin's foot on the Minkowski facet lies in the facet,
+//!   `is_local_minimum`), otherwise — no candidate left, or only a poor one, as when an edge–edge
+//!   axis of nearly parallel edges turns faster than the bodies — the exhaustive search decides;
 //! - a separated pair whose cached axis still separates (`δ < 0`): nothing else (one support
 //!   evaluation per body).
 //!
@@ -733,31 +736,16 @@ fn local_search(
     let d0 = n0.dot(pa.x) + pa.s * max_a - (n0.dot(pb.x) + pb.s * min_b);
     let eps_a = (LOCAL_SEARCH_EPS * a.bounding_radius * pa.s + d0.max(0.0)) / pa.s;
     let eps_b = (LOCAL_SEARCH_EPS * b.bounding_radius * pb.s + d0.max(0.0)) / pb.s;
-    // Touch band: the facet of the global minimum (δ* ≤ δ0 = δ(n0)) has points p_A, p_B on its
-    // features with p_A − p_B = δ* n*, so each of its features has a vertex within
-    // δ0 + δ* ≤ 2δ0 of its body's support plane along n0 (a linear function on a face or edge
-    // is largest at a vertex). A feature with any vertex in the touch band is a candidate,
-    // which makes the search exact for a penetrating pair whatever n0 is.
-    let touch_a = 2.0 * d0.max(0.0) / pa.s;
-    let touch_b = 2.0 * d0.max(0.0) / pb.s;
     let mut near_a = Bits::default();
     let mut near_b = Bits::default();
-    let mut hit_a = Bits::default();
-    let mut hit_b = Bits::default();
     for (k, d) in da.iter().enumerate().take(a.vertices.len()) {
         if *d >= max_a - eps_a {
             near_a.set(k);
-        }
-        if *d >= max_a - touch_a {
-            hit_a.set(k);
         }
     }
     for (k, d) in db.iter().enumerate().take(b.vertices.len()) {
         if *d <= min_b + eps_b {
             near_b.set(k);
-        }
-        if *d <= min_b + touch_b {
-            hit_b.set(k);
         }
     }
     // the cached feature, re-evaluated in the current pose
@@ -783,13 +771,11 @@ fn local_search(
     let all_near = |p: &ConvexPolyhedron, f: usize, near: &Bits| {
         p.face_loop(f).iter().all(|&v| near.get(v as usize))
     };
-    let any_hit = |p: &ConvexPolyhedron, f: usize, hit: &Bits| {
-        p.face_loop(f).iter().any(|&v| hit.get(v as usize))
-    };
+
     for f in 0..a.faces.len() {
         if Feature::FaceA(f as u16) != cached
-            && ((a.faces[f].normal.dot(na) > 0.0 && all_near(a, f, &near_a))
-                || any_hit(a, f, &hit_a))
+            && a.faces[f].normal.dot(na) > 0.0
+            && all_near(a, f, &near_a)
         {
             let n = fa.get(f);
             let (d, n) = face_a_overlap(a, pa, b, pb, f, n);
@@ -798,8 +784,8 @@ fn local_search(
     }
     for g in 0..b.faces.len() {
         if Feature::FaceB(g as u16) != cached
-            && ((b.faces[g].normal.dot(nb) < 0.0 && all_near(b, g, &near_b))
-                || any_hit(b, g, &hit_b))
+            && b.faces[g].normal.dot(nb) < 0.0
+            && all_near(b, g, &near_b)
         {
             let n = fb.get(g);
             let (d, n) = face_b_overlap(a, pa, b, pb, g, n);
@@ -809,10 +795,7 @@ fn local_search(
     let mut list_ea = [0u16; 3 * MAX_VERTICES];
     let mut n_ea = 0;
     for (e, edge) in a.edges.iter().enumerate() {
-        if (near_a.get(edge.a as usize) && near_a.get(edge.b as usize))
-            || hit_a.get(edge.a as usize)
-            || hit_a.get(edge.b as usize)
-        {
+        if near_a.get(edge.a as usize) && near_a.get(edge.b as usize) {
             list_ea[n_ea] = e as u16;
             n_ea += 1;
         }
@@ -820,10 +803,7 @@ fn local_search(
     let mut list_eb = [0u16; 3 * MAX_VERTICES];
     let mut n_eb = 0;
     for (e, edge) in b.edges.iter().enumerate() {
-        if (near_b.get(edge.a as usize) && near_b.get(edge.b as usize))
-            || hit_b.get(edge.a as usize)
-            || hit_b.get(edge.b as usize)
-        {
+        if near_b.get(edge.a as usize) && near_b.get(edge.b as usize) {
             list_eb[n_eb] = e as u16;
             n_eb += 1;
         }
