@@ -196,7 +196,7 @@ pub fn convex_hull(points: &[Vec3]) -> Result<Hull, DemError> {
         groups[root_group[r]].push(t);
     }
     let mut faces_in: Vec<Vec<usize>> = Vec::new();
-    for g in &groups {
+    for (gi, g) in groups.iter().enumerate() {
         let mut edges: Vec<(usize, usize)> = Vec::new();
         for &t in g {
             let v = tris[t].v;
@@ -209,6 +209,11 @@ pub fn convex_hull(points: &[Vec3]) -> Result<Hull, DemError> {
             .copied()
             .filter(|&(a, b)| !edges.iter().any(|&(c, d)| c == b && d == a))
             .collect();
+        if boundary.len() < 3 {
+            return Err(DemError::DegenerateVertexSet {
+                reason: format!("hull face {gi} has no boundary (nearly flat point set)"),
+            });
+        }
         let mut lp = vec![boundary[0].0];
         let mut cur = boundary[0].1;
         while cur != lp[0] && lp.len() <= boundary.len() {
@@ -230,6 +235,16 @@ pub fn convex_hull(points: &[Vec3]) -> Result<Hull, DemError> {
             if turn > 1e-12 * scale * scale {
                 cleaned.push(lp[i]);
             }
+        }
+        // Nearly flat input can leave a sliver face whose corners are all (nearly) collinear:
+        // no polygon, so no valid polyhedron (it used to panic in the mass properties).
+        if cleaned.len() < 3 {
+            return Err(DemError::DegenerateVertexSet {
+                reason: format!(
+                    "hull face {gi} degenerates to {} corners (nearly flat point set)",
+                    cleaned.len()
+                ),
+            });
         }
         faces_in.push(cleaned);
     }

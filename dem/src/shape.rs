@@ -74,7 +74,8 @@ pub fn polyhedron_mass_properties(vertices: &[Vec3], faces: &[Vec<usize>]) -> Ma
     let mut vol = 0.0;
     let mut first = Vec3::ZERO;
     let mut second = Mat3::ZERO;
-    for f in faces {
+    // a face of fewer than 3 vertices encloses nothing (and would not index)
+    for f in faces.iter().filter(|f| f.len() >= 3) {
         let a = vertices[f[0]] - o;
         for k in 1..f.len() - 1 {
             let b = vertices[f[k]] - o;
@@ -193,6 +194,11 @@ impl ConvexPolyhedron {
                 what: "vertices per face",
                 count: f.len(),
                 limit: MAX_FACE_VERTICES,
+            });
+        }
+        if let Some(k) = faces.iter().position(|f| f.len() < 3) {
+            return Err(DemError::DegenerateVertexSet {
+                reason: format!("face {k} has {} vertices", faces[k].len()),
             });
         }
         let mp = polyhedron_mass_properties(verts, faces);
