@@ -774,7 +774,8 @@ impl World {
             .normalized()
     }
 
-    /// Sum of contact forces on a body at the last force evaluation (N).
+    /// Sum of contact forces on a body at the last force evaluation (N); valid right after
+    /// `restore` too.
     pub fn contact_force(&self, b: BodyId) -> Vec3 {
         self.scratch
             .contact_force
@@ -830,6 +831,15 @@ impl World {
             self.prepared = true;
             self.refresh_rotations();
             self.build_sum_index();
+            // The per-body contact sums (`contact_force`, `contact_torque`) live in the
+            // scratch: re-evaluate them at the restored configuration (no time passes) and put
+            // the state back untouched, so the run continues bit-identically.
+            let saved = self.state.clone();
+            let profile = self.profile;
+            let r = self.compute_forces(0.0);
+            self.state = saved;
+            self.profile = profile;
+            r?;
         } else {
             self.prepared = false;
         }

@@ -1,0 +1,80 @@
+//! `World::contact_force`/`contact_torque` are valid right after `restore` (they used to read
+//! zero until the next step), and restoring still continues the run bit-identically.
+
+use dem::{
+    pour_into_box, ContactParams, ContactTable, ParticleKind, PourSpec, SimConfig, Vec3, World,
+};
+
+fn scene() -> World {
+    let cfg = SimConfig {
+        time_step: 2e-5,
+        local_damping: 0.3,
+        ..SimConfig::default()
+    };
+    let mut w = World::new(cfg, ContactTable::uniform(1, ContactParams::ballast())).unwrap();
+    let spec = PourSpec {
+        seed: 7,
+        ..PourSpec::ballast(
+            150,
+            ParticleKind::Polyhedron {
+                vertices: 14,
+                library: 4,
+            },
+            Vec3::ZERO,
+            Vec3::new(0.4, 0.4, 0.4),
+        )
+    };
+    pour_into_box(&mut w, &spec).unwrap();
+    w
+}
+
+#[test]
+fn contact_force_is_valid_after_restore() {
+    let mut w = scene();
+    for _ in 0..100 {
+        w.run(500).unwrap();
+        if w.contact_counts().1 > 100 {
+            break;
+        }
+    }
+    let n = w.body_count();
+    let f: Vec<Vec3> = (0..n).map(|b| w.contact_force(b)).collect();
+    let t: Vec<Vec3> = (0..n).map(|b| w.contact_torque(b)).collect();
+    let fmax = f.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    let tmax = t.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    assert!(fmax > 0.0, "the packing must be in contact");
+    let st = w.clone_state();
+    // into a fresh world built the same way
+    let mut w2 = scene();
+    w2.restore(st.clone()).unwrap();
+    // Re-evaluated at the restored positions and velocities; the step had evaluated its
+    // dashpots with the half-step velocities, so the sums agree to O(Δt), not bit for bit.
+    for b in 0..n {
+        let df = (w2.contact_force(b) - f[b]).norm();
+        let dt = (w2.contact_torque(b) - t[b]).norm();
+        assert!(
+            df <= 0.05 * fmax,
+            "body {b}: force {:?} vs {:?}",
+            w2.contact_force(b),
+            f[b]
+        );
+        assert!(
+            dt <= 0.05 * tmax,
+            "body {b}: torque {:?} vs {:?}",
+            w2.contact_torque(b),
+            t[b]
+        );
+    }
+    let bmax = (0..n)
+        .max_by(|&x, &y| f[x].norm().total_cmp(&f[y].norm()))
+        .unwrap();
+    assert!(w2.contact_force(bmax).norm() > 0.9 * fmax);
+    assert_eq!(w2.state(), &st, "restore must leave the state untouched");
+    // the restored run continues exactly
+    w.run(200).unwrap();
+    w2.run(200).unwrap();
+    assert_eq!(w.state(), w2.state());
+    for b in 0..n {
+        assert_eq!(w.contact_force(b), w2.contact_force(b));
+    }
+}
