@@ -154,8 +154,32 @@ pub fn measure(run: &Run, data: &Series) -> Result<RunMeasures, ReportError> {
     let u_min = u.iter().copied().fold(0.0, f64::min);
     let peaks = signal::downward_peaks(u, 0.1 * u_min.abs());
     let (du_loco, du_coach) = locomotive_coach_max(&peaks);
-    let f_min = f.iter().copied().fold(0.0, f64::min);
-    let f_peaks = signal::downward_peaks(f, 0.1 * f_min.abs());
+    // Reaction under each axle: the most compressive value within ±20 ms (≈ 1 m of travel, less
+    // than half the shortest wheelbase) of that axle's displacement peak, so that both series
+    // are split into power cars and coaches by the same axles.
+    let window = if data.dt() > 0.0 {
+        (0.02 / data.dt()).round() as usize
+    } else {
+        0
+    };
+    let f_peaks: Vec<signal::Peak> = peaks
+        .iter()
+        .map(|p| {
+            let lo = p.index.saturating_sub(window);
+            let hi = (p.index + window + 1).min(f.len());
+            let (j, v) = (lo..hi)
+                .map(|j| (j, f[j]))
+                .fold(
+                    (p.index, f64::INFINITY),
+                    |a, b| if b.1 < a.1 { b } else { a },
+                );
+            signal::Peak {
+                index: j,
+                value: v.min(0.0),
+                prominence: 0.0,
+            }
+        })
+        .collect();
     let (df_loco, df_coach) = locomotive_coach_max(&f_peaks);
     let (freqs, amps) = signal::amplitude_spectrum(a, data.dt(), 4);
     let max_amp = amps.iter().copied().fold(0.0, f64::max).max(1e-300);
