@@ -28,15 +28,7 @@ pub mod vr {
     pub const F_BALLAST: u32 = 24;
 }
 
-const D: SupportParameters = SupportParameters {
-    tie_mass: 125.5,
-    ballast_mass: 531.4,
-    k_b: 1.2e8,
-    c_b: 5.88e4,
-    k_f: 7.75e7,
-    c_f: 3.115e4,
-    max_step: 1e-4,
-};
+const D: SupportParameters = support::DEFAULT_PARAMETERS;
 
 /// The variable table (and thereby `model-descriptions/lumped/modelDescription.xml`).
 pub const VARIABLES: &[Variable] = &[

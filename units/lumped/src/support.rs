@@ -31,17 +31,20 @@ pub struct SupportParameters {
     pub max_step: f64,
 }
 
+/// The default support: Zhai et al. (2004) masses and damping, the seed paper's 120 MN/m ballast.
+pub const DEFAULT_PARAMETERS: SupportParameters = SupportParameters {
+    tie_mass: 125.5,
+    ballast_mass: 531.4,
+    k_b: 1.2e8,
+    c_b: 5.88e4,
+    k_f: 7.75e7,
+    c_f: 3.115e4,
+    max_step: 1e-4,
+};
+
 impl Default for SupportParameters {
     fn default() -> Self {
-        SupportParameters {
-            tie_mass: 125.5,
-            ballast_mass: 531.4,
-            k_b: 1.2e8,
-            c_b: 5.88e4,
-            k_f: 7.75e7,
-            c_f: 3.115e4,
-            max_step: 1e-4,
-        }
+        DEFAULT_PARAMETERS
     }
 }
 
