@@ -15,7 +15,10 @@ pub enum MasterError {
     #[error(transparent)]
     Fmu(Box<FmuError>),
     /// An FMU call failed during the time loop.
-    #[error("at t = {time} s (macro step {step}, iteration {iteration}): {source}")]
+    #[error(
+        "at t = {time} s (macro step {step}, iteration {iteration}): {source}\nwhat to do: {}",
+        step_hint(source)
+    )]
     Step {
         /// Simulated time at the start of the macro step, s.
         time: f64,
@@ -45,6 +48,26 @@ impl From<FmuError> for MasterError {
     }
 }
 
+/// What a user can do about a failing FMU call, by its status.
+fn step_hint(source: &FmuError) -> &'static str {
+    use fmi::types::Status;
+    match source {
+        FmuError::Call {
+            status: Status::Discard,
+            ..
+        } => {
+            "the unit refused this step (its message above says why); a smaller macro step or \
+              coupling.max_halvings = n may get past it; if the coupling is unstable at this step \
+              (docs/stability.md) use an iterative scheme or a smaller step"
+        }
+        FmuError::Call { .. } => {
+            "the unit itself failed (its message above says why): check its parameters and the \
+             inputs it received; the master cannot retry an fmi2Error or fmi2Fatal"
+        }
+        _ => "the call is not supported by this unit; change the scene (scheme, hold, records)",
+    }
+}
+
 impl MasterError {
     pub(crate) fn io(path: &std::path::Path, e: impl std::fmt::Display) -> MasterError {
         MasterError::Io {
@@ -58,7 +81,7 @@ impl MasterError {
 #[derive(Debug, thiserror::Error)]
 #[error(
     "coupling failed at t = {time} s (macro step {step}, step size {h} s, iteration {iteration}): \
-         {reason}; unit '{unit}', variable '{variable}'\nresidual history of this step \
+         {reason}; unit '{unit}', variable '{variable}'\nwhat to do: {hint}\nresidual history of this step \
          (iteration: max |x~ - x| over the tear variables, worst measure ratio):\n{history}"
 )]
 pub struct CouplingFailure {
@@ -76,6 +99,8 @@ pub struct CouplingFailure {
     pub unit: String,
     /// Variable involved.
     pub variable: String,
+    /// What a user can do about it.
+    pub hint: String,
     /// One line per iteration.
     pub history: String,
 }

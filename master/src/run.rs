@@ -561,6 +561,11 @@ impl Master {
                     reason: format!("no convergence in max_iterations = {max_iterations}"),
                     unit,
                     variable,
+                    hint: "the residual history below shows whether the iteration converges \
+                           slowly (raise max_iterations, or use aitken / iqn-ils) or diverges (a \
+                           smaller relaxation factor or macro step); coupling.max_halvings = n \
+                           retries the step with halved steps"
+                        .into(),
                     history: format_residuals(&self.residuals),
                 })));
             }
@@ -585,6 +590,9 @@ impl Master {
                         ),
                         unit: self.system.units[link.unit].name.clone(),
                         variable: link.name.clone(),
+                        hint: "the acceleration diverged: use a smaller relaxation factor, \
+                               constant relaxation, or a smaller macro step"
+                            .into(),
                         history: format_residuals(&self.residuals),
                     })));
                 }
@@ -765,6 +773,17 @@ impl Master {
                     v
                 }
             };
+            // recorded-only values get the same guard as exchanged ones; the row is not written
+            if !value.is_finite() || value.abs() > r.bound {
+                return Err(MasterError::Coupling(Box::new(out_of_bounds(
+                    &sys.units[r.unit].name,
+                    &r.name,
+                    value,
+                    r.bound,
+                    "recorded value",
+                    (t, n, 0),
+                ))));
+            }
             row.push_str(&real(value));
         }
         if any {
@@ -1045,23 +1064,60 @@ fn publish(
     }
     for &s in &unit.outputs {
         let sig = &sys.signals[s];
-        if !sig.value.is_finite() {
-            return Err(MasterError::Coupling(Box::new(CouplingFailure {
-                time: t,
-                step,
-                h: f64::NAN,
-                iteration,
-                reason: format!(
-                    "non-finite exchanged value {} (output read at t = {t} s)",
-                    sig.value
-                ),
-                unit: unit.name.clone(),
-                variable: sig.name.clone(),
-                history: String::new(),
-            })));
+        // a comparison per exchanged value; NaN and ±inf are reported as non-finite
+        if !sig.value.is_finite() || sig.value.abs() > sig.bound {
+            return Err(MasterError::Coupling(Box::new(out_of_bounds(
+                &unit.name,
+                &sig.name,
+                sig.value,
+                sig.bound,
+                "exchanged value",
+                (t, step, iteration),
+            ))));
         }
     }
     Ok(())
+}
+
+/// The failure of a value that is non-finite or above its divergence bound; `at` = (time of the
+/// value, macro step, iteration).
+fn out_of_bounds(
+    unit: &str,
+    variable: &str,
+    value: f64,
+    bound: f64,
+    what: &str,
+    at: (f64, u64, usize),
+) -> CouplingFailure {
+    let (t, step, iteration) = at;
+    let (reason, hint) = if value.is_finite() {
+        (
+            format!(
+                "{what} {value:e} exceeds the divergence bound {bound:e} (output read at t = {t} s)"
+            ),
+            "the coupling is diverging: reduce the macro step below the scheme's stable limit \
+             (docs/stability.md) or use an iterative scheme; if such values are physical, raise \
+             coupling.divergence_bound or this variable's [[coupling.bound]]",
+        )
+    } else {
+        (
+            format!("non-finite {what} {value} (output read at t = {t} s)"),
+            "the unit produced it: if the coupling is unstable at this macro step \
+             (docs/stability.md) use a smaller step or an iterative scheme; otherwise check the \
+             unit's parameters and inputs",
+        )
+    };
+    CouplingFailure {
+        time: t,
+        step,
+        h: f64::NAN,
+        iteration,
+        reason,
+        unit: unit.to_string(),
+        variable: variable.to_string(),
+        hint: hint.to_string(),
+        history: String::new(),
+    }
 }
 
 fn set_one(inst: &mut crate::fmu::Instance, link: &Link, value: f64) -> Result<(), FmuError> {

@@ -209,6 +209,32 @@ pub struct Coupling {
     /// this many times in a row (0: stop at once).
     #[serde(default)]
     pub max_halvings: u32,
+    /// Divergence guard: the run stops (like a non-finite value) as soon as a connected output
+    /// or a recorded value exceeds this magnitude, in the variable's SI unit. The default 1e12 is
+    /// far outside any physics of these scenes (m, m/s, m/s², N); an unstable coupling grows
+    /// past it within a few macro steps instead of writing 1e40 to the CSV. `inf` turns it off.
+    #[serde(default = "divergence_bound")]
+    pub divergence_bound: f64,
+    /// Tighter bounds on single variables (`[[coupling.bound]]`).
+    #[serde(default, rename = "bound")]
+    pub bounds: Vec<Bound>,
+}
+
+/// `[[coupling.bound]]`: a divergence bound on one connected output or recorded variable.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Bound {
+    /// `instance.variable` (a connected output or a recorded variable).
+    pub variable: Spanned<String>,
+    /// The run stops when |value| > max_abs (the variable's unit).
+    pub max_abs: f64,
+}
+
+/// Default of [`Coupling::divergence_bound`].
+pub const DIVERGENCE_BOUND: f64 = 1e12;
+
+fn divergence_bound() -> f64 {
+    DIVERGENCE_BOUND
 }
 
 fn one() -> usize {
@@ -232,6 +258,8 @@ impl Default for Coupling {
             acceleration: AccelerationConfig::default(),
             tolerances: Vec::new(),
             max_halvings: 0,
+            divergence_bound: DIVERGENCE_BOUND,
+            bounds: Vec::new(),
         }
     }
 }
@@ -493,6 +521,27 @@ impl Scene {
                     format!(
                         "coupling.tolerance for '{}' gives neither `absolute` nor `relative`",
                         t.variable.get_ref()
+                    ),
+                ));
+            }
+        }
+        if c.divergence_bound.is_nan() || c.divergence_bound <= 0.0 {
+            return Err(self.invalid_key(
+                "divergence_bound",
+                format!(
+                    "coupling.divergence_bound = {} must be > 0 (inf turns the guard off)",
+                    c.divergence_bound
+                ),
+            ));
+        }
+        for b in &c.bounds {
+            if b.max_abs.is_nan() || b.max_abs <= 0.0 {
+                return Err(self.invalid(
+                    b.variable.span(),
+                    format!(
+                        "coupling.bound '{}': max_abs = {} must be > 0",
+                        b.variable.get_ref(),
+                        b.max_abs
                     ),
                 ));
             }

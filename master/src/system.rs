@@ -26,6 +26,8 @@ pub struct Signal {
     pub name: String,
     /// Latest value.
     pub value: f64,
+    /// Divergence bound: |value| above it stops the run.
+    pub bound: f64,
 }
 
 /// A connected input.
@@ -58,6 +60,8 @@ pub struct Recorded {
     pub every: usize,
     /// The signal, if the variable is a connected output (read once, shared).
     pub signal: Option<usize>,
+    /// Divergence bound: |value| above it stops the run.
+    pub bound: f64,
 }
 
 /// One instance in the system.
@@ -253,6 +257,7 @@ impl System {
                     ty: from.var.ty,
                     name: c.from.get_ref().clone(),
                     value: 0.0,
+                    bound: scene.coupling.divergence_bound,
                 });
                 signals.len() - 1
             });
@@ -337,7 +342,37 @@ impl System {
                 name: r.variable.get_ref().clone(),
                 every: r.every,
                 signal,
+                bound: scene.coupling.divergence_bound,
             });
+        }
+
+        // Divergence bounds on single variables.
+        for b in &scene.coupling.bounds {
+            let v = resolve(&b.variable, "coupling.bound")?;
+            let key = (v.unit, v.var.value_reference, type_tag(v.var.ty));
+            let mut found = false;
+            if let Some(&s) = signal_of.get(&key) {
+                signals[s].bound = b.max_abs;
+                found = true;
+            }
+            for r in records
+                .iter_mut()
+                .filter(|r| r.unit == v.unit && r.vr == v.var.value_reference && r.ty == v.var.ty)
+            {
+                r.bound = b.max_abs;
+                found = true;
+            }
+            if !found {
+                return Err(scene
+                    .invalid(
+                        b.variable.span(),
+                        format!(
+                            "coupling.bound '{}': the master reads only connected outputs and recorded variables; connect or record it",
+                            b.variable.get_ref()
+                        ),
+                    )
+                    .into());
+            }
         }
 
         // Instances and parameters.

@@ -410,3 +410,198 @@ fn integer_and_string_variables_round_trip_through_the_importer() {
         "{e}"
     );
 }
+
+/// The oscillator with the C mass failing from `fail_at` = 2.5 ms on (`fail_status`: 2 Discard,
+/// 3 Error, 4 Fatal; 0: x jumps to 1e30); `coupling` and `extra` as in [`common::oscillator_scene`].
+fn failing_scene(fail_status: u32, coupling: &str, extra: &str) -> String {
+    common::oscillator_scene(1e-4, 0.01, coupling, extra).replace(
+        "F_ext = -100000.0",
+        &format!("F_ext = -100000.0, fail_at = 0.0025, fail_status = {fail_status}"),
+    )
+}
+
+/// The CSV a failed run left on disk: every value finite and within `bound`; returns the rows.
+fn rows_on_disk(name: &str, bound: f64) -> Vec<Vec<f64>> {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("runs")
+        .join(name)
+        .join("out");
+    let (_, rows) = master::output::read_csv(&dir.join("results.csv")).unwrap();
+    for r in &rows {
+        assert!(
+            r.iter().all(|x| x.is_finite() && x.abs() <= bound),
+            "{name}: {r:?} on disk"
+        );
+    }
+    rows
+}
+
+#[test]
+fn unit_returning_discard_error_or_fatal_mid_run_stops_with_status_time_hint_and_the_rows_before() {
+    let iterative = format!("iterative = true\n{PAPER}");
+    for (status, name, hint) in [
+        (2, "fmi2Discard", "what to do: the unit refused this step"),
+        (3, "fmi2Error", "what to do: the unit itself failed"),
+        (4, "fmi2Fatal", "what to do: the unit itself failed"),
+    ] {
+        for (coupling, tag) in [
+            ("iterative = false", "explicit"),
+            (iterative.as_str(), "iterative"),
+        ] {
+            let run = format!("fail-{status}-{tag}");
+            let err = common::run_text(
+                &failing_scene(status, coupling, ""),
+                &run,
+                RunOptions::default(),
+            )
+            .map(|_| ())
+            .expect_err("an injected failure must stop the run");
+            let msg = err.to_string();
+            eprintln!("{run}: {msg}");
+            assert!(matches!(err, MasterError::Step { .. }), "{msg}");
+            // the step from t = 0.0024 s to 0.0025 s is macro step 25, its first iteration
+            assert!(
+                msg.contains("at t = 0.0024") && msg.contains("(macro step 25, iteration 1)"),
+                "{msg}"
+            );
+            assert!(
+                msg.contains(&format!("unit 'rail': fmi2DoStep returned {name}")),
+                "{msg}"
+            );
+            // the FMU's own message, formatted by the C logger shim
+            assert!(
+                msg.contains(
+                    "injected failure: doStep from t = 0.0024 s would pass fail_at = 0.0025 s"
+                ),
+                "{msg}"
+            );
+            assert!(msg.contains(hint), "{msg}");
+            // t = 0 .. 0.0024 s on disk, parseable: the initial row and the 24 completed steps
+            let rows = rows_on_disk(&run, 1e12);
+            assert_eq!(rows.len(), 25, "{run}");
+            let last = rows.last().unwrap()[0];
+            assert!(
+                (last - 0.0024).abs() < 1e-12,
+                "{run}: last row at t = {last}"
+            );
+        }
+    }
+}
+
+#[test]
+fn step_halving_cannot_get_past_a_persistent_discard_and_stops_with_the_rows_before() {
+    let c = format!("iterative = true\nmax_halvings = 3\n{PAPER}");
+    let err = common::run_text(
+        &failing_scene(2, &c, ""),
+        "fail-halving",
+        RunOptions::default(),
+    )
+    .map(|_| ())
+    .expect_err("a unit that discards every step past 2.5 ms cannot be halved past it");
+    let msg = err.to_string();
+    // 0.0024 + h/2 + h/4 + h/8 = 0.0024875 s: the last halved attempt
+    assert!(msg.contains("fmi2DoStep returned fmi2Discard"), "{msg}");
+    assert!(msg.contains("at t = 0.002487"), "{msg}");
+    let log = std::fs::read_to_string(
+        std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+            .join("runs/fail-halving/out/coupling.log"),
+    )
+    .unwrap();
+    assert_eq!(log.matches("halving h = ").count(), 3, "{log}");
+    // rows stay on the scene's grid: nothing of the half-done step 25
+    let rows = rows_on_disk("fail-halving", 1e12);
+    assert_eq!(rows.len(), 25);
+}
+
+#[test]
+fn divergence_guard_stops_a_unit_producing_absurd_finite_values_and_can_be_tuned() {
+    // x jumps to 1e30 m at t = 0.0025 s: above the default bound 1e12 at once
+    let err = common::run_text(
+        &failing_scene(0, "iterative = false", ""),
+        "diverge-default",
+        RunOptions::default(),
+    )
+    .map(|_| ())
+    .expect_err("the guard must stop the run");
+    let msg = err.to_string();
+    eprintln!("{msg}");
+    assert!(matches!(err, MasterError::Coupling(_)), "{msg}");
+    assert!(
+        msg.contains("exchanged value 1e30 exceeds the divergence bound 1e12"),
+        "{msg}"
+    );
+    assert!(msg.contains("unit 'rail', variable 'rail.x'"), "{msg}");
+    assert!(
+        msg.contains("(macro step 25,") && msg.contains("read at t = 0.0025"),
+        "{msg}"
+    );
+    assert!(
+        msg.contains("what to do: the coupling is diverging"),
+        "{msg}"
+    );
+    let rows = rows_on_disk("diverge-default", 1e12);
+    assert_eq!(rows.len(), 25);
+    assert!((rows.last().unwrap()[0] - 0.0024).abs() < 1e-12);
+
+    // the guard off: the absurd values reach the CSV (what the guard prevents)
+    let off = failing_scene(0, "iterative = false\ndivergence_bound = inf", "");
+    let outcome = common::run_text(&off, "diverge-off", RunOptions::default());
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("runs/diverge-off/out");
+    let (_, rows) = master::output::read_csv(&dir.join("results.csv")).unwrap();
+    assert!(outcome.is_ok(), "guard off: the run goes on to the end");
+    assert_eq!(rows.len(), 101);
+    assert!(rows[25][1] == 1e30, "row 25: {:?}", rows[25]);
+
+    // a bound on one variable: the tie passes 0.5 mm at t ≈ 1.9 ms (0.85 mm at 2.4 ms), before
+    // the injected failure
+    let tight = failing_scene(
+        0,
+        "iterative = false\n[[coupling.bound]]\nvariable = \"support.u_tie\"\nmax_abs = 5e-4",
+        "",
+    );
+    let msg = common::run_text(&tight, "diverge-tight", RunOptions::default())
+        .map(|_| ())
+        .expect_err("the per-variable bound must stop the run")
+        .to_string();
+    assert!(msg.contains("exceeds the divergence bound 5e-4"), "{msg}");
+    assert!(
+        msg.contains("unit 'support', variable 'support.u_tie'"),
+        "{msg}"
+    );
+    let step: usize = msg
+        .split("(macro step ")
+        .nth(1)
+        .and_then(|s| s.split(',').next())
+        .and_then(|s| s.trim().parse().ok())
+        .unwrap();
+    assert!(step < 25, "{msg}");
+    let rows = rows_on_disk("diverge-tight", 1e12);
+    assert_eq!(rows.len(), step);
+    let col = 2; // support.u_tie
+    assert!(rows.iter().all(|r| r[col].abs() <= 5e-4));
+
+    // a bound on a variable the master never reads is refused, with the line
+    let unread = common::oscillator_scene(
+        1e-4,
+        0.001,
+        "[[coupling.bound]]\nvariable = \"support.u_ballast\"\nmax_abs = 1.0",
+        "",
+    );
+    let msg = common::run_text(&unread, "bound-unread", RunOptions::default())
+        .map(|_| ())
+        .expect_err("must be refused")
+        .to_string();
+    assert!(
+        msg.contains("scene.toml:") && msg.contains("coupling.bound 'support.u_ballast': the master reads only connected outputs and recorded variables"),
+        "{msg}"
+    );
+    let zero = common::oscillator_scene(1e-4, 0.001, "divergence_bound = 0.0", "");
+    let msg = common::run_text(&zero, "bound-zero", RunOptions::default())
+        .map(|_| ())
+        .expect_err("must be refused")
+        .to_string();
+    assert!(
+        msg.contains("coupling.divergence_bound = 0 must be > 0"),
+        "{msg}"
+    );
+}

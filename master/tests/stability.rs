@@ -249,7 +249,9 @@ fn check_limit_of(explicit: &str, predicted: f64, c_p: f64, stop: f64, tag: &str
     match unstable {
         Ok(peak) => assert!(peak > 10.0 * reference, "above the limit: peak {peak}"),
         Err(message) => assert!(
-            message.contains("non-finite") || message.contains("Discard"),
+            message.contains("non-finite")
+                || message.contains("Discard")
+                || message.contains("exceeds the divergence bound"),
             "{message}"
         ),
     }
@@ -349,7 +351,8 @@ fn stiffness_extremes_either_converge_or_stop_with_a_diagnostic() {
             Err(message) => assert!(
                 message.contains("no convergence")
                     || message.contains("non-finite")
-                    || message.contains("Discard"),
+                    || message.contains("Discard")
+                    || message.contains("exceeds the divergence bound"),
                 "{name}: {message}"
             ),
         }
@@ -428,36 +431,104 @@ fn moving_load_amplification_grows_with_speed_to_0_7_and_stays_bounded_to_0_9_cr
     );
 }
 
-#[test]
-fn unit_failing_mid_run_keeps_every_completed_row_on_disk() {
-    if common::track().is_none() {
-        eprintln!("NOT YET: no track.fmu; test skipped");
-        return;
-    }
-    // explicit Jacobi at 1.3 h*: the track reports its non-finite state with fmi2Discard mid-run
-    let name = "fault-mid-run";
-    let text = scene(
-        1.3 * predicted_limit(PAD_DAMPING),
-        0.6,
-        EXPLICIT_JACOBI,
-        "",
-        "",
-        "",
-    );
-    let message = common::run_text(&text, name, RunOptions::default())
-        .map(|_| ())
-        .expect_err("must fail")
-        .to_string();
-    eprintln!("{message}");
-    assert!(message.contains("unit 'track'"), "{message}");
-    assert!(message.contains("fmi2Discard"), "{message}");
-    assert!(message.contains("non-finite"), "{message}");
-    let step: usize = message
+/// The macro step number in a master error message (`... (macro step N, ...`).
+fn failed_step(message: &str) -> usize {
+    message
         .split("(macro step ")
         .nth(1)
         .and_then(|s| s.split(',').next())
         .and_then(|s| s.trim().parse().ok())
-        .expect("macro step in the message");
-    // rows t = 0 .. (step − 1) h: the initial row and every completed step
-    assert_eq!(csv_on_disk_is_finite(name), step);
+        .unwrap_or_else(|| panic!("no macro step in: {message}"))
+}
+
+/// Every value of the CSV on disk finite and within `bound`; (rows, time of the last row,
+/// largest |value| of the value columns).
+fn csv_on_disk_within(name: &str, bound: f64) -> (usize, f64, f64) {
+    let path = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("runs")
+        .join(name)
+        .join("out")
+        .join("results.csv");
+    let (_, rows) = master::output::read_csv(&path).unwrap();
+    let mut largest = 0.0f64;
+    for r in &rows {
+        assert!(
+            r.iter().all(|x| x.is_finite()),
+            "{name}: non-finite value on disk"
+        );
+        largest = r[1..].iter().fold(largest, |a, x| a.max(x.abs()));
+    }
+    assert!(largest <= bound, "{name}: {largest:e} on disk");
+    (rows.len(), rows.last().map_or(f64::NAN, |r| r[0]), largest)
+}
+
+#[test]
+fn divergence_guard_stops_explicit_jacobi_above_the_stable_step_before_absurd_values() {
+    if common::track().is_none() {
+        eprintln!("NOT YET: no track.fmu; test skipped");
+        return;
+    }
+    // explicit Jacobi at 1.3 h* (h* = 2 mu / c_p = 7.62e-4 s) grows by a factor per step
+    let h = 1.3 * predicted_limit(PAD_DAMPING);
+    let run = |name: &str, coupling: &str| {
+        let text = scene(h, 0.6, coupling, "", "", "");
+        let message = common::run_text(&text, name, RunOptions::default())
+            .map(|_| ())
+            .expect_err("must fail")
+            .to_string();
+        eprintln!("{name}: {message}");
+        message
+    };
+    // the guard off: the track itself notices a non-finite state (fmi2Discard), after finite
+    // but absurd values have been written
+    let off = run(
+        "guard-off",
+        &format!("{EXPLICIT_JACOBI}\ndivergence_bound = inf"),
+    );
+    assert!(
+        off.contains("unit 'track'") && off.contains("fmi2Discard") && off.contains("non-finite"),
+        "{off}"
+    );
+    let off_step = failed_step(&off);
+    let (rows, _, largest_off) = csv_on_disk_within("guard-off", f64::INFINITY);
+    assert_eq!(rows, off_step, "initial row + every completed step");
+    assert!(
+        largest_off > 1e12,
+        "without the guard: {largest_off:e} on disk"
+    );
+    // the default guard (|value| <= 1e12) stops it earlier, naming unit, variable, time, bound
+    let on = run("guard-default", EXPLICIT_JACOBI);
+    assert!(on.contains("exceeds the divergence bound 1e12"), "{on}");
+    assert!(on.contains("unit '") && on.contains("variable '"), "{on}");
+    assert!(on.contains("what to do: the coupling is diverging"), "{on}");
+    let on_step = failed_step(&on);
+    assert!(
+        on_step < off_step,
+        "guard at step {on_step}, without at {off_step}"
+    );
+    let (rows, last, largest_on) = csv_on_disk_within("guard-default", 1e12);
+    assert_eq!(rows, on_step);
+    assert!(
+        (last - (on_step - 1) as f64 * h).abs() < 1e-9 * h.max(last),
+        "last row at t = {last}"
+    );
+    // a physical bound: 10 mm on the tie (12x the 0.8 mm peak) stops it earlier still
+    let tight = run(
+        "guard-tie",
+        &format!(
+            "{EXPLICIT_JACOBI}\n[[coupling.bound]]\nvariable = \"support.u_tie\"\nmax_abs = 0.01"
+        ),
+    );
+    assert!(
+        tight.contains("exceeds the divergence bound 1e-2")
+            && tight.contains("variable 'support.u_tie'"),
+        "{tight}"
+    );
+    let tight_step = failed_step(&tight);
+    assert!(tight_step < on_step, "{tight_step} vs {on_step}");
+    let (rows, _, _) = csv_on_disk_within("guard-tie", 1e12);
+    assert_eq!(rows, tight_step);
+    eprintln!(
+        "h = {h:.4e} s: no guard stops at step {off_step} (largest |value| on disk {largest_off:.2e}); 1e12 guard at step {on_step} (largest {largest_on:.2e}); 10 mm on u_tie at step {tight_step}"
+    );
 }

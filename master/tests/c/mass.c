@@ -4,7 +4,11 @@
  *   m x'' = F_ext + F(t),  F(t) = F + dF (t - t_n) over a step (first-order hold)
  *
  * integrated exactly over each doStep (x += v h + a h^2/2 + j h^3/6). Parameters: m (vr 0),
- * x0 (1), v0 (2), F_ext (3), nan_at (4: outputs become NaN from this time on, if > 0).
+ * x0 (1), v0 (2), F_ext (3), nan_at (4: outputs become NaN from this time on, if > 0),
+ * fail_at (5) and fail_status (6): the first doStep that would end at or after fail_at (if > 0)
+ * returns fail_status (2 fmi2Discard, 3 fmi2Error, 4 fmi2Fatal; default 3) with a logged message
+ * and leaves the state at the step start; with fail_status = 0 it instead sets x to 1e30 from
+ * then on (a finite but absurd value, as a diverging unit would produce).
  * Input F (vr 10). Outputs x (20), v (21). Messages use real printf formats. */
 #include <math.h>
 #include <stdarg.h>
@@ -38,7 +42,7 @@ typedef struct {
 #define GUID "{c0ffee00-0000-4000-8000-00000000ma55}"
 
 typedef struct {
-    double m, x0, v0, F_ext, nan_at;
+    double m, x0, v0, F_ext, nan_at, fail_at, fail_status;
     double F, dF;
     double x, v, t;
 } State;
@@ -67,6 +71,7 @@ EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String 
     c->cb = *cb;
     snprintf(c->name, sizeof c->name, "%s", name);
     c->s.m = 50.0;
+    c->s.fail_status = 3.0;
     return c;
 }
 EXPORT void fmi2FreeInstance(fmi2Component c) { free(c); }
@@ -99,6 +104,8 @@ EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], si
         case 2: v[i] = m->s.v0; break;
         case 3: v[i] = m->s.F_ext; break;
         case 4: v[i] = m->s.nan_at; break;
+        case 5: v[i] = m->s.fail_at; break;
+        case 6: v[i] = m->s.fail_status; break;
         case 10: v[i] = m->s.F; break;
         case 20: v[i] = out(m, m->s.x); break;
         case 21: v[i] = out(m, m->s.v); break;
@@ -116,6 +123,8 @@ EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], si
         case 2: m->s.v0 = v[i]; break;
         case 3: m->s.F_ext = v[i]; break;
         case 4: m->s.nan_at = v[i]; break;
+        case 5: m->s.fail_at = v[i]; break;
+        case 6: m->s.fail_status = v[i]; break;
         case 10: m->s.F = v[i]; m->s.dF = 0.0; break;
         default: logf_(m, 3, "value reference %g cannot be set", vr[i], 0); return 3;
         }
@@ -170,11 +179,19 @@ EXPORT fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueRe
 EXPORT fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer order[], fmi2Real v[]) { return 3; }
 EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noPrior) {
     Mass *m = (Mass *)c;
+    if (m->s.fail_at > 0.0 && t + h >= m->s.fail_at * (1.0 - 1e-12)) {
+        int st = (int)m->s.fail_status;
+        if (st >= 2 && st <= 4) {
+            logf_(m, st, "injected failure: doStep from t = %g s would pass fail_at = %g s", t, m->s.fail_at);
+            return st;
+        }
+    }
     double a = (m->s.F_ext + m->s.F) / m->s.m, j = m->s.dF / m->s.m;
     m->s.x += m->s.v * h + a * h * h / 2.0 + j * h * h * h / 6.0;
     m->s.v += a * h + j * h * h / 2.0;
     m->s.F += m->s.dF * h;
     m->s.t = t + h;
+    if (m->s.fail_at > 0.0 && (int)m->s.fail_status == 0 && m->s.t >= m->s.fail_at * (1.0 - 1e-12)) m->s.x = 1e30;
     if (m->s.nan_at > 0.0 && m->s.t >= m->s.nan_at) logf_(m, 1, "output is NaN from t = %g s on (nan_at = %g)", m->s.t, m->s.nan_at);
     return 0;
 }

@@ -16,14 +16,16 @@
     <ScalarVariable name="v0" valueReference="2" causality="parameter" variability="fixed" initial="exact"><Real start="0"/></ScalarVariable>
     <ScalarVariable name="F_ext" valueReference="3" causality="parameter" variability="fixed" initial="exact"><Real start="0"/></ScalarVariable>
     <ScalarVariable name="nan_at" valueReference="4" causality="parameter" variability="fixed" initial="exact"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="fail_at" valueReference="5" causality="parameter" variability="fixed" initial="exact"><Real unit="s" start="0"/></ScalarVariable>
+    <ScalarVariable name="fail_status" valueReference="6" causality="parameter" variability="fixed" initial="exact"><Real start="3"/></ScalarVariable>
     <ScalarVariable name="F" valueReference="10" causality="input" variability="continuous"><Real start="0"/></ScalarVariable>
     <ScalarVariable name="x" valueReference="20" causality="output" variability="continuous" initial="exact"><Real start="0"/></ScalarVariable>
     <ScalarVariable name="v" valueReference="21" causality="output" variability="continuous" initial="exact"><Real start="0"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="7" dependencies=""/>
-      <Unknown index="8" dependencies=""/>
+      <Unknown index="9" dependencies=""/>
+      <Unknown index="10" dependencies=""/>
     </Outputs>
   </ModelStructure>
 </fmiModelDescription>
