@@ -229,3 +229,151 @@ pub fn rose(path: &Path, title: &str, values: &[f64]) -> Result<(), FigureError>
         .map_err(|e| fail(path, e))?;
     root.present().map_err(|e| fail(path, e))
 }
+
+/// Colour of `r` ∈ [0, 1] on a viridis-like scale (dark blue → green → yellow).
+pub fn heat_colour(r: f64) -> RGBColor {
+    const STOPS: [(f64, [f64; 3]); 5] = [
+        (0.0, [68.0, 1.0, 84.0]),
+        (0.25, [59.0, 82.0, 139.0]),
+        (0.5, [33.0, 145.0, 140.0]),
+        (0.75, [94.0, 201.0, 98.0]),
+        (1.0, [253.0, 231.0, 37.0]),
+    ];
+    let r = if r.is_finite() {
+        r.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let k = STOPS
+        .windows(2)
+        .position(|w| r <= w[1].0)
+        .unwrap_or(STOPS.len() - 2);
+    let ((a, ca), (b, cb)) = (STOPS[k], STOPS[k + 1]);
+    let s = (r - a) / (b - a);
+    let c = |i: usize| (ca[i] + s * (cb[i] - ca[i])).round() as u8;
+    RGBColor(c(0), c(1), c(2))
+}
+
+/// Seed paper Figure 14 from a fabric histogram, two panels: left, the equal-area bins as a
+/// map of azimuth φ against n_z = cos θ (a cylindrical equal-area projection, so every bin is a
+/// rectangle of the same area), coloured by the local average normal contact force; right, the
+/// histogram's bars (direction × force / maximum) viewed along the track (y axis) as in the
+/// paper, with the reference circle of the maximum dashed. The maximum is ringed in both panels.
+pub fn fabric(path: &Path, title: &str, fabric: &crate::fabric::Fabric) -> Result<(), FigureError> {
+    let root = SVGBackend::new(path, (1000, 440)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| fail(path, e))?;
+    let root = root
+        .titled(title, ("sans-serif", 16))
+        .map_err(|e| fail(path, e))?;
+    let (left, rest) = root.split_horizontally(560);
+    let (bar, right) = rest.split_horizontally(70);
+    let max_bin = fabric.maximum();
+    let max = max_bin.map_or(0.0, |b| b.mean_normal_force).max(1e-300);
+    let bands = fabric.bands;
+
+    // left: φ–n_z map
+    let mut map = ChartBuilder::on(&left)
+        .margin(10)
+        .x_label_area_size(36)
+        .y_label_area_size(56)
+        .build_cartesian_2d(0.0f64..360.0f64, -1.0f64..1.0f64)
+        .map_err(|e| fail(path, e))?;
+    map.configure_mesh()
+        .x_desc("azimuth φ from +x (along the tie), °")
+        .y_desc("n_z = cos θ (up +)")
+        .x_labels(7)
+        .y_labels(9)
+        .disable_mesh()
+        .draw()
+        .map_err(|e| fail(path, e))?;
+    map.draw_series(fabric.bins.iter().map(|b| {
+        let e = crate::fabric::bin_edges(bands, b.bin);
+        let colour = if b.count == 0 {
+            RGBColor(225, 225, 225)
+        } else {
+            heat_colour(b.mean_normal_force / max)
+        };
+        Rectangle::new(
+            [(e.phi_deg.0, e.nz.0), (e.phi_deg.1, e.nz.1)],
+            colour.filled(),
+        )
+    }))
+    .map_err(|e| fail(path, e))?;
+    if let Some(m) = max_bin {
+        let e = crate::fabric::bin_edges(bands, m.bin);
+        map.draw_series(std::iter::once(Rectangle::new(
+            [(e.phi_deg.0, e.nz.0), (e.phi_deg.1, e.nz.1)],
+            RED.stroke_width(3),
+        )))
+        .map_err(|e| fail(path, e))?;
+    }
+
+    // colour bar: 0 to the maximum, labelled beside it
+    let mut cb = ChartBuilder::on(&bar)
+        .margin_top(10)
+        .margin_bottom(46)
+        .build_cartesian_2d(0.0f64..3.0f64, 0.0f64..max)
+        .map_err(|e| fail(path, e))?;
+    cb.draw_series((0..64).map(|k| {
+        let (a, b) = (k as f64 / 64.0, (k + 1) as f64 / 64.0);
+        Rectangle::new(
+            [(0.0, a * max), (1.0, b * max)],
+            heat_colour(0.5 * (a + b)).filled(),
+        )
+    }))
+    .map_err(|e| fail(path, e))?;
+    cb.draw_series((0..=4).map(|k| {
+        let v = max * k as f64 / 4.0;
+        Text::new(format!("{v:.0} N"), (1.15, v), ("sans-serif", 11))
+    }))
+    .map_err(|e| fail(path, e))?;
+
+    // right: bars viewed along y
+    let mut view = ChartBuilder::on(&right)
+        .margin(10)
+        .x_label_area_size(36)
+        .y_label_area_size(40)
+        .build_cartesian_2d(-1.15f64..1.15f64, -1.15f64..1.15f64)
+        .map_err(|e| fail(path, e))?;
+    view.configure_mesh()
+        .x_desc("n_x (along the tie)")
+        .y_desc("n_z")
+        .x_labels(5)
+        .y_labels(5)
+        .disable_mesh()
+        .draw()
+        .map_err(|e| fail(path, e))?;
+    let circle: Vec<(f64, f64)> = (0..=96)
+        .map(|k| {
+            let a = k as f64 / 96.0 * std::f64::consts::TAU;
+            (a.cos(), a.sin())
+        })
+        .collect();
+    view.draw_series(
+        circle
+            .chunks(2)
+            .map(|c| PathElement::new(c.to_vec(), BLACK.mix(0.45))),
+    )
+    .map_err(|e| fail(path, e))?;
+    // far bins (|n_y| large) first, so the bars in the viewing plane are on top
+    let mut order: Vec<&crate::fabric::FabricBin> =
+        fabric.bins.iter().filter(|b| b.count > 0).collect();
+    order.sort_by(|a, b| b.normal[1].abs().total_cmp(&a.normal[1].abs()));
+    view.draw_series(order.iter().map(|b| {
+        let r = b.mean_normal_force / max;
+        PathElement::new(
+            vec![(0.0, 0.0), (r * b.normal[0], r * b.normal[2])],
+            heat_colour(r).stroke_width(4),
+        )
+    }))
+    .map_err(|e| fail(path, e))?;
+    if let Some(m) = max_bin {
+        view.draw_series(std::iter::once(Circle::new(
+            (m.normal[0], m.normal[2]),
+            6,
+            RED.stroke_width(2),
+        )))
+        .map_err(|e| fail(path, e))?;
+    }
+    root.present().map_err(|e| fail(path, e))
+}

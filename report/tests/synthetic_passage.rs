@@ -82,6 +82,7 @@ fn synthetic_passage_gives_32_peaks_and_the_known_spacing_ratios() {
         title: "synthetic".into(),
         speed: 49.17,
         runs,
+        spacing_study: None,
         base: dir.clone(),
     };
     let out = dir.join("out");
@@ -108,4 +109,131 @@ fn synthetic_passage_gives_32_peaks_and_the_known_spacing_ratios() {
     ] {
         assert!(std::fs::metadata(out.join(f)).unwrap().len() > 1000, "{f}");
     }
+}
+
+/// A 2-band fabric file in the DEM unit's format: 12.5 N in the antipodal bins 2 and 4.
+fn write_fabric(path: &std::path::Path) {
+    let mut s = String::from("# local average normal contact force, t = 0.1861 s, region [-0.25, 0.25, -0.15, 0.15, 0.0, 0.12]\nbin,theta_deg,phi_deg,nx,ny,nz,count,mean_normal_force_N\n");
+    let data = [
+        (3, 10.0),
+        (1, 4.0),
+        (2, 12.5),
+        (0, 0.0),
+        (2, 12.5),
+        (0, 0.0),
+        (3, 10.0),
+        (1, 4.0),
+    ];
+    for (b, (c, f)) in data.iter().enumerate() {
+        let (band, sector) = (b / 4, b % 4);
+        let nz: f64 = -1.0 + (band as f64 + 0.5);
+        let phi = (sector as f64 + 0.5) * std::f64::consts::TAU / 4.0;
+        let st = (1.0 - nz * nz).sqrt();
+        s.push_str(&format!(
+            "{b},{:.3},{:.3},{:.5},{:.5},{:.5},{c},{f:.6e}\n",
+            nz.acos().to_degrees(),
+            phi.to_degrees(),
+            st * phi.cos(),
+            st * phi.sin(),
+            nz
+        ));
+    }
+    std::fs::write(path, s).unwrap();
+}
+
+#[test]
+fn dem_runs_report_particles_fabric_maximum_and_missing_runs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().to_path_buf();
+    // the lumped passage with two "particle" columns: 2x and 1x the tie acceleration
+    let base = dir.join("base.csv");
+    write_passage(&base, 1.0e-3);
+    let text = std::fs::read_to_string(&base).unwrap();
+    let mut out = String::new();
+    for (k, line) in text.lines().enumerate() {
+        if k == 0 {
+            out.push_str(&format!(
+                "{line},support.a_particle_1,support.a_particle_2\n"
+            ));
+        } else {
+            let a: f64 = line.split(',').nth(2).unwrap().parse().unwrap();
+            out.push_str(&format!("{line},{},{a}\n", 2.0 * a));
+        }
+    }
+    let results = dir.join("dem.csv");
+    std::fs::write(&results, out).unwrap();
+    let fabric_dir = dir.join("dem-output");
+    std::fs::create_dir_all(&fabric_dir).unwrap();
+    write_fabric(&fabric_dir.join("fabric_t0.18610.csv"));
+    let dem = |label: &str, results: std::path::PathBuf| Run {
+        label: label.into(),
+        results,
+        model: "dem".into(),
+        spacing: 0.61,
+        displacement: "tie.u".into(),
+        acceleration: "tie.a".into(),
+        reaction: "pad.F_tie".into(),
+        particles: vec!["support.a_particle_1".into(), "support.a_particle_2".into()],
+        fabric: Some(fabric_dir.clone()),
+        wall_time_s: Some(12.0),
+        mean_iterations: Some(1.5),
+    };
+    let set = ReportSet {
+        title: "dem".into(),
+        speed: 49.17,
+        runs: vec![
+            dem("synthetic DEM", results),
+            dem("never run", dir.join("missing/results.csv")),
+        ],
+        spacing_study: None,
+        base: dir.clone(),
+    };
+    let out = dir.join("out");
+    let measures = build(&set, &out).expect("report");
+    assert_eq!(measures.len(), 1, "the missing run is skipped");
+    let m = &measures[0];
+    assert_eq!(m.particles.len(), 2);
+    let (p1, p2) = (&m.particles[0], &m.particles[1]);
+    assert!((p1.max_up - 2.0 * m.max_up_acceleration).abs() < 1e-9 * p1.max_up);
+    assert!((p2.max_down - m.max_down_acceleration).abs() < 1e-9 * p2.max_down);
+    assert!(p1.max_locomotive > p1.max_coach, "power cars shake more");
+    assert_eq!(m.fabrics.len(), 1);
+    let f = &m.fabrics[0];
+    assert_eq!((f.contacts, f.max_force), (6, 12.5));
+    assert!((f.max_theta_deg - 60.0).abs() < 1e-3 && (f.max_phi_deg - 45.0).abs() < 1e-3);
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("- never run ("), "{report}");
+    assert!(
+        report.contains("| synthetic DEM | 0.1861 | 6 | 12.5 | 60, 45 |"),
+        "{report}"
+    );
+    assert!(report.contains("| 12.0 | 1.50 |"), "{report}");
+    assert!(
+        std::fs::metadata(out.join("run1-fabric-1.svg"))
+            .unwrap()
+            .len()
+            > 1000
+    );
+    assert!(
+        std::fs::metadata(out.join("run1-particles.svg"))
+            .unwrap()
+            .len()
+            > 1000
+    );
+}
+
+#[test]
+fn spacing_study_naming_an_unknown_run_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("set.toml");
+    std::fs::write(
+        &path,
+        "title = \"t\"\nspacing_study = [\"DEM, 0.51 m\"]\n[[run]]\nlabel = \"DEM, 0.61 m\"\nresults = \"r.csv\"\nmodel = \"dem\"\nspacing = 0.61\ndisplacement = \"u\"\nacceleration = \"a\"\nreaction = \"f\"\n",
+    )
+    .unwrap();
+    let e = ReportSet::read(&path).unwrap_err().to_string();
+    assert!(
+        e.contains("spacing_study: no run labelled 'DEM, 0.51 m'"),
+        "{e}"
+    );
 }
