@@ -79,18 +79,28 @@ enum Command {
     /// Work–precision sweep of the coupled lumped scene: wall time against error for macro
     /// step, scheme, hold, predictor and tolerance (docs/work-precision.md).
     WorkPrecision {
-        /// Base scene (units, connections, parameters are kept).
-        #[arg(long, default_value = "scenes/quick.toml")]
-        base: PathBuf,
-        /// Output folder (CSV, SVG plots, pareto.md, skip.md).
-        #[arg(long, default_value = "docs/work-precision")]
-        out: PathBuf,
-        /// Simulated window from 0 (s): 0.9 s = power car and first coach past crosstie 15.
-        #[arg(long, default_value_t = 0.9)]
-        stop: f64,
+        /// Base scene (units, connections, parameters are kept) [default: scenes/quick.toml,
+        /// with --dem scenes/wp-dem.toml].
+        #[arg(long)]
+        base: Option<PathBuf>,
+        /// Output folder (CSV, SVG plots, pareto.md, skip.md) [default: docs/work-precision,
+        /// with --dem docs/work-precision/dem].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Simulated window from 0 (s) [default 0.9 s = power car and first coach past crosstie
+        /// 15; with --dem 0.27 s = the first bogie].
+        #[arg(long)]
+        stop: Option<f64>,
         /// A few cases and steps only (smoke run).
         #[arg(long)]
         quick: bool,
+        /// The DEM sweep: base scene with the DEM support (default scenes/wp-dem.toml, window
+        /// 0.27 s, output docs/work-precision/dem): scheme, tolerance and DEM time step.
+        #[arg(long)]
+        dem: bool,
+        /// Further assembly files for the DEM sweep's particle-count family (repeatable).
+        #[arg(long, value_name = "FILE")]
+        assembly: Vec<PathBuf>,
     },
 }
 
@@ -176,11 +186,29 @@ fn main() -> Result<()> {
             out,
             stop,
             quick,
+            dem,
+            assembly,
         } => work_precision::run(work_precision::Options {
-            base,
-            out,
-            stop,
+            base: base.unwrap_or_else(|| {
+                if dem {
+                    "scenes/wp-dem.toml"
+                } else {
+                    "scenes/quick.toml"
+                }
+                .into()
+            }),
+            out: out.unwrap_or_else(|| {
+                if dem {
+                    "docs/work-precision/dem"
+                } else {
+                    "docs/work-precision"
+                }
+                .into()
+            }),
+            stop: stop.unwrap_or(if dem { 0.27 } else { 0.9 }),
             quick,
+            dem,
+            assemblies: assembly,
         })?,
     }
     Ok(())

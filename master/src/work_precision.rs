@@ -32,6 +32,10 @@ pub struct Options {
     pub stop: f64,
     /// Fewer steps and cases (a smoke run).
     pub quick: bool,
+    /// The DEM sweep (base scene with the DEM support; see [`run_dem`]).
+    pub dem: bool,
+    /// Further assemblies for the DEM sweep's particle-count family (`assembly` parameter).
+    pub assemblies: Vec<PathBuf>,
 }
 
 /// One coupling configuration of the sweep.
@@ -45,6 +49,10 @@ struct Case {
     predictor: &'static str,
     acceleration: String,
     tolerance: f64,
+    /// Parameters of the `support` unit set on top of the base scene (DEM: time_step, assembly).
+    support: Vec<(String, toml::Value)>,
+    /// Requested DEM time step (s; 0: not a DEM case).
+    dem_step: f64,
 }
 
 impl Case {
@@ -68,7 +76,20 @@ impl Case {
             predictor,
             acceleration: acceleration.to_string(),
             tolerance,
+            support: Vec::new(),
+            dem_step: 0.0,
         }
+    }
+
+    /// The same case with the DEM unit's `time_step` (s) and, if given, `assembly`.
+    fn with_dem(mut self, time_step: f64, assembly: Option<&Path>) -> Case {
+        self.support = vec![("time_step".into(), time_step.into())];
+        if let Some(a) = assembly {
+            self.support
+                .push(("assembly".into(), a.display().to_string().into()));
+        }
+        self.dem_step = time_step;
+        self
     }
 }
 
@@ -266,6 +287,25 @@ fn scene_for(
     out: &Path,
 ) -> Result<Scene> {
     let mut t = base.clone();
+    if !case.support.is_empty() {
+        let units = t
+            .get_mut("unit")
+            .and_then(|u| u.as_array_mut())
+            .context("the base scene has no [[unit]]")?;
+        let support = units
+            .iter_mut()
+            .filter_map(|u| u.as_table_mut())
+            .find(|u| u.get("name").and_then(|n| n.as_str()) == Some("support"))
+            .context("the base scene has no unit 'support'")?;
+        let params = support
+            .entry("parameters")
+            .or_insert_with(|| toml::Table::new().into())
+            .as_table_mut()
+            .context("support.parameters is not a table")?;
+        for (k, v) in &case.support {
+            params.insert(k.clone(), v.clone());
+        }
+    }
     let mut exp = toml::Table::new();
     exp.insert("start".into(), 0.0.into());
     exp.insert("stop".into(), stop.into());
@@ -331,10 +371,16 @@ fn run_scene(scene: Scene) -> Result<RunOut> {
 struct Reference {
     series: Vec<Vec<f64>>,
     peaks: Vec<f64>,
+    step: f64,
 }
 
 impl Reference {
     fn from(run: &RunOut) -> Result<Reference> {
+        Reference::on_grid(run, REFERENCE_STEP)
+    }
+
+    /// A reference run on the macro grid `step`.
+    fn on_grid(run: &RunOut, step: f64) -> Result<Reference> {
         let mut series = Vec::new();
         for name in OBSERVABLES {
             let col = column(&run.headers, name)?;
@@ -344,7 +390,11 @@ impl Reference {
             .iter()
             .map(|s| s.iter().fold(0.0f64, |a, x| a.max(x.abs())))
             .collect();
-        Ok(Reference { series, peaks })
+        Ok(Reference {
+            series,
+            peaks,
+            step,
+        })
     }
 
     /// (peak, RMS) error per observable of a run, on its own macro grid, relative to the
@@ -355,8 +405,8 @@ impl Reference {
             let col = column(&run.headers, name)?;
             let (mut peak, mut sum, mut n) = (0.0f64, 0.0, 0usize);
             for r in &run.rows {
-                let i = (r[0] / REFERENCE_STEP).round() as usize;
-                if (i as f64 * REFERENCE_STEP - r[0]).abs() > 1e-9 || i >= self.series[k].len() {
+                let i = (r[0] / self.step).round() as usize;
+                if (i as f64 * self.step - r[0]).abs() > 1e-9 || i >= self.series[k].len() {
                     continue;
                 }
                 let d = r[col] - self.series[k][i];
@@ -380,6 +430,7 @@ fn column(headers: &[String], name: &str) -> Result<usize> {
 }
 
 /// One row of the sweep.
+#[derive(Clone)]
 struct Row {
     case: Case,
     h: f64,
@@ -402,6 +453,9 @@ impl Row {
 /// Runs the sweep and the skip-what-is-not-needed measurements; writes
 /// `OUT/work-precision.csv`, `OUT/<family>.svg`, `OUT/pareto.md`, `OUT/skip.md`.
 pub fn run(opts: Options) -> Result<()> {
+    if opts.dem {
+        return run_dem(opts);
+    }
     let started = Instant::now();
     std::fs::create_dir_all(&opts.out)?;
     let out = std::fs::canonicalize(&opts.out)?;
@@ -812,4 +866,498 @@ fn skip_measurements(
         )?;
     }
     Ok(s)
+}
+
+// ---------------------------------------------------------------------------------------------
+// The DEM sweep
+// ---------------------------------------------------------------------------------------------
+
+/// The DEM unit's stable time-step limit (s) as the FMU reports it when asked for a 1 s step,
+/// and its particle count, for the base scene's `support` unit (with `assembly`, if given).
+fn dem_probe(scene: &Scene, assembly: Option<&Path>) -> Result<(f64, usize)> {
+    let unit = scene
+        .units
+        .iter()
+        .find(|u| u.name.get_ref() == "support")
+        .context("the base scene has no unit 'support'")?;
+    let fmu = master::fmu::Fmu::load(&scene.fmu_path(unit))?;
+    let vr = |n: &str| -> Result<u32> {
+        Ok(fmu
+            .variable(n)
+            .with_context(|| {
+                format!(
+                    "{} has no variable {n}: not the DEM unit",
+                    fmu.path.display()
+                )
+            })?
+            .value_reference)
+    };
+    let init = |time_step: f64| -> Result<master::fmu::Instance> {
+        let mut inst = fmu.instantiate("probe")?;
+        inst.setup_experiment(0.0, None)?;
+        inst.set_real(&[vr("time_step")?], &[time_step])?;
+        if let Some(a) = assembly {
+            inst.set_string(&[vr("assembly")?], &[&a.display().to_string()])?;
+        }
+        inst.enter_initialization_mode()?;
+        inst.exit_initialization_mode()?;
+        Ok(inst)
+    };
+    let message = match init(1.0) {
+        Ok(_) => anyhow::bail!("the DEM unit accepted a 1 s time step: no stable limit to read"),
+        Err(e) => format!("{e:#}"),
+    };
+    let limit: f64 = message
+        .split("exceeds the stable limit ")
+        .nth(1)
+        .and_then(|s| s.split(' ').next())
+        .and_then(|s| s.parse().ok())
+        .with_context(|| format!("no stable limit in the DEM unit's message: {message}"))?;
+    let mut inst = init(0.0)?;
+    let mut n = [0.0];
+    inst.get_real(&[vr("particles")?], &mut n)?;
+    Ok((limit, n[0] as usize))
+}
+
+/// Runs `case` at each macro step of `steps`; after the first failure (a master error) the larger
+/// steps are marked skipped. A run with a peak error ≥ 100 % is marked inaccurate but does not
+/// stop the case (the DEM's a_tie is noisy; the step where the coupling breaks is what counts).
+#[allow(clippy::too_many_arguments)]
+fn sweep_case(
+    base: &toml::Table,
+    base_path: &Path,
+    case: &Case,
+    steps: &[f64],
+    stop: f64,
+    records: &[String],
+    dir: &Path,
+    reference: &Reference,
+) -> Result<Vec<Row>> {
+    let mut rows = Vec::new();
+    let mut failed = false;
+    for &h in steps {
+        if failed {
+            rows.push(Row {
+                case: case.clone(),
+                h,
+                status: "skipped (smaller step failed)".into(),
+                wall: f64::NAN,
+                mean_iterations: f64::NAN,
+                max_iterations: 0,
+                errors: vec![(f64::INFINITY, f64::INFINITY); 3],
+            });
+            continue;
+        }
+        let scene = scene_for(base, base_path, case, h, stop, 50, records, dir)?;
+        let row = match run_scene(scene) {
+            Ok(r) => {
+                let errors = reference.errors(&r)?;
+                let status = if errors.iter().all(|e| e.0 < 1.0) {
+                    "ok".to_string()
+                } else {
+                    "inaccurate (a peak error >= 100 %)".to_string()
+                };
+                Row {
+                    case: case.clone(),
+                    h,
+                    status,
+                    wall: r.wall.as_secs_f64(),
+                    mean_iterations: r.mean_iterations,
+                    max_iterations: r.max_iterations,
+                    errors,
+                }
+            }
+            Err(e) => {
+                let msg = format!("{e:#}");
+                let first = msg.lines().next().unwrap_or("").replace(',', ";");
+                Row {
+                    case: case.clone(),
+                    h,
+                    status: format!("failed: {}", first.chars().take(200).collect::<String>()),
+                    wall: f64::NAN,
+                    mean_iterations: f64::NAN,
+                    max_iterations: 0,
+                    errors: vec![(f64::INFINITY, f64::INFINITY); 3],
+                }
+            }
+        };
+        failed = row.status.starts_with("failed");
+        println!(
+            "{:<44} h = {:<7e} dt {:<9.3e} {:>8.2} s  it {:>6.3}  peak err u {:.2e} a {:.2e} F {:.2e}  {}",
+            row.case.label,
+            h,
+            engine_step(h, row.case.dem_step),
+            row.wall,
+            row.mean_iterations,
+            row.errors[0].0,
+            row.errors[1].0,
+            row.errors[2].0,
+            if row.status == "ok" { "" } else { &row.status }
+        );
+        rows.push(row);
+    }
+    Ok(rows)
+}
+
+/// The DEM engine step actually taken: `doStep(h)` takes `ceil(h/Δt)` equal steps.
+fn engine_step(h: f64, dem_step: f64) -> f64 {
+    if dem_step > 0.0 {
+        h / (h / dem_step * (1.0 - 1e-12)).ceil()
+    } else {
+        f64::NAN
+    }
+}
+
+/// `master work-precision --dem`: the coupled ACELA scene with the DEM support
+/// (`scenes/wp-dem.toml`: the first bogie over crosstie 15, 0–0.27 s). Families: *scheme*
+/// (explicit Jacobi, iterative constant 0.35 / Aitken / IQN-ILS at 100 N), *tolerance* (IQN-ILS
+/// 10 N, 1 N), *dem-step* (IQN-ILS 1 N at h = 1e-4 s, DEM step 0.25–1 × its stable limit),
+/// *assembly* (further assemblies: time, and the difference to the base assembly's reference,
+/// which is a model difference, not an error). Every DEM step is given relative to the stable
+/// limit the FMU reports; the base cases use 0.9 × (the assembly's own step).
+pub fn run_dem(opts: Options) -> Result<()> {
+    let started = Instant::now();
+    std::fs::create_dir_all(&opts.out)?;
+    let out = std::fs::canonicalize(&opts.out)?;
+    let base_text = std::fs::read_to_string(&opts.base)
+        .with_context(|| format!("reading {}", opts.base.display()))?;
+    let base: toml::Table =
+        toml::from_str(&base_text).with_context(|| format!("parsing {}", opts.base.display()))?;
+    let base_scene = Scene::parse(&base_text, &opts.base)?;
+    let (limit, particles) = dem_probe(&base_scene, None)?;
+    println!(
+        "DEM unit: {particles} particles, stable limit {limit:e} s (the FMU's report); base DEM step 0.9 x = {:e} s; window 0-{} s",
+        0.9 * limit,
+        opts.stop
+    );
+    let records: Vec<String> = OBSERVABLES.iter().map(|s| s.to_string()).collect();
+    let scratch = tempfile::tempdir()?;
+    let run_dir = |name: &str| scratch.path().join(name);
+    let iqn = "{ method = \"iqn-ils\", initial_omega = 0.35, reuse = 8 }";
+    let c035 = "{ method = \"constant\", omega = 0.35 }";
+
+    // the reference: h = 5e-5 s, DEM step 0.25 x limit, IQN-ILS to 0.1 N
+    let (ref_h, ref_factor, ref_tol) = if opts.quick {
+        (1e-4, 0.5, 1.0)
+    } else {
+        (5e-5, 0.25, 0.1)
+    };
+    let reference_case = Case::new(
+        "reference",
+        "reference",
+        "jacobi",
+        true,
+        "first",
+        "previous",
+        iqn,
+        ref_tol,
+    )
+    .with_dem(ref_factor * limit, None);
+    println!(
+        "reference: h = {ref_h:e} s, DEM step {ref_factor} x limit (engine step {:.4e} s), iterative Jacobi, first-order hold, IQN-ILS, {ref_tol} N",
+        engine_step(ref_h, ref_factor * limit)
+    );
+    let ref_run = run_scene(scene_for(
+        &base,
+        &opts.base,
+        &reference_case,
+        ref_h,
+        opts.stop,
+        200,
+        &records,
+        &run_dir("ref"),
+    )?)
+    .context("reference run")?;
+    let reference = Reference::on_grid(&ref_run, ref_h)?;
+    let mut check = String::new();
+    writeln!(
+        check,
+        "- reference: h = {ref_h:e} s, DEM step {ref_factor} x limit = engine step {:.4e} s, IQN-ILS {ref_tol} N; loop wall {:.1} s, {:.3} iterations per step (max {}); peaks |u_tie| {:.4e} m, |a_tie| {:.4e} m/s², |F_tie| {:.4e} N",
+        engine_step(ref_h, ref_factor * limit),
+        ref_run.wall.as_secs_f64(),
+        ref_run.mean_iterations,
+        ref_run.max_iterations,
+        reference.peaks[0],
+        reference.peaks[1],
+        reference.peaks[2]
+    )?;
+    println!("{}", check.trim_end());
+    if !opts.quick {
+        for (h, factor, tol, what) in [
+            (2.5e-5, 0.25, 0.1, "macro step halved"),
+            (5e-5, 0.5, 0.1, "DEM step doubled"),
+            (5e-5, 0.25, 1.0, "tolerance 1 N"),
+        ] {
+            let mut c = reference_case.clone().with_dem(factor * limit, None);
+            c.tolerance = tol;
+            let r = run_scene(scene_for(
+                &base,
+                &opts.base,
+                &c,
+                h,
+                opts.stop,
+                200,
+                &records,
+                &run_dir("ref2"),
+            )?)
+            .with_context(|| format!("reference check ({what})"))?;
+            let e = reference.errors(&r)?;
+            let line = format!(
+                "{what} (h = {h:e} s, DEM step {factor} x limit = engine step {:.4e} s, {tol} N) vs reference: peak errors u {:.3e}, a {:.3e}, F {:.3e}; RMS u {:.3e}, a {:.3e}, F {:.3e} (wall {:.1} s, {:.3} iterations)",
+                engine_step(h, factor * limit),
+                e[0].0, e[1].0, e[2].0, e[0].1, e[1].1, e[2].1, r.wall.as_secs_f64(), r.mean_iterations
+            );
+            println!("{line}");
+            writeln!(check, "- {line}")?;
+        }
+    }
+
+    let base_dt = 0.9 * limit;
+    let scheme_steps: Vec<f64> = if opts.quick {
+        vec![1e-4, 2e-4]
+    } else {
+        vec![1e-4, 2e-4, 5e-4, 1e-3]
+    };
+    let mut plan: Vec<(Case, Vec<f64>)> = Vec::new();
+    for (label, iterative, hold, acc) in [
+        ("explicit Jacobi", false, "zero", c035),
+        ("Jacobi const 0.35", true, "first", c035),
+        (
+            "Jacobi Aitken",
+            true,
+            "first",
+            "{ method = \"aitken\", initial_omega = 0.35 }",
+        ),
+        ("Jacobi IQN-ILS", true, "first", iqn),
+    ] {
+        let c = Case::new(
+            "scheme", label, "jacobi", iterative, hold, "previous", acc, 100.0,
+        )
+        .with_dem(base_dt, None);
+        plan.push((c, scheme_steps.clone()));
+    }
+    let tol_steps: Vec<f64> = if opts.quick {
+        vec![1e-4]
+    } else {
+        vec![1e-4, 5e-4]
+    };
+    for (label, tol) in [("Jacobi IQN-ILS 10 N", 10.0), ("Jacobi IQN-ILS 1 N", 1.0)] {
+        let c = Case::new(
+            "tolerance",
+            label,
+            "jacobi",
+            true,
+            "first",
+            "previous",
+            iqn,
+            tol,
+        )
+        .with_dem(base_dt, None);
+        plan.push((c, tol_steps.clone()));
+    }
+    let factors: &[f64] = if opts.quick {
+        &[0.5, 1.0]
+    } else {
+        &[0.25, 0.5, 0.75, 1.0]
+    };
+    for &f in factors {
+        let c = Case::new(
+            "dem-step",
+            "Jacobi IQN-ILS 1 N, h = 1e-4 s, DEM step 0.25-1 x limit",
+            "jacobi",
+            true,
+            "first",
+            "previous",
+            iqn,
+            1.0,
+        )
+        .with_dem(f * limit, None);
+        plan.push((c, vec![1e-4]));
+    }
+    let mut assembly_notes = Vec::new();
+    for a in &opts.assemblies {
+        let a = std::fs::canonicalize(a).with_context(|| format!("assembly {}", a.display()))?;
+        let (lim, n) = dem_probe(&base_scene, Some(&a))?;
+        let stem = a
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        println!("assembly {stem}: {n} particles, stable limit {lim:e} s");
+        assembly_notes.push((stem.clone(), n, lim));
+        let c = Case::new(
+            "assembly",
+            &format!("Jacobi IQN-ILS 1 N, {stem} ({n} particles)"),
+            "jacobi",
+            true,
+            "first",
+            "previous",
+            iqn,
+            1.0,
+        )
+        .with_dem(0.9 * lim, Some(&a));
+        plan.push((c, vec![1e-4]));
+    }
+
+    let mut rows: Vec<Row> = Vec::new();
+    for (case, steps) in &plan {
+        rows.extend(sweep_case(
+            &base,
+            &opts.base,
+            case,
+            steps,
+            opts.stop,
+            &records,
+            &run_dir("case"),
+            &reference,
+        )?);
+    }
+
+    write_dem_csv(&out.join("work-precision.csv"), &rows, limit)?;
+    let same_model: Vec<Row> = rows
+        .iter()
+        .filter(|r| r.case.family != "assembly")
+        .cloned()
+        .collect();
+    plots(
+        &out,
+        &same_model,
+        "",
+        "worst peak error (u_tie, a_tie, F_tie)",
+        Row::worst,
+    )?;
+    plots(&out, &same_model, "-u_tie", "peak error of u_tie", |r| {
+        r.errors[0].0
+    })?;
+    let mut md = format!(
+        "DEM unit: {particles} particles, stable limit {limit:e} s; window 0-{} s; measured in {:.0} s of wall time.\n\nReference and its convergence:\n\n{check}",
+        opts.stop,
+        started.elapsed().as_secs_f64()
+    );
+    md.push_str(&dem_table(
+        &same_model,
+        limit,
+        "Pareto front, worst peak error of u_tie, a_tie, F_tie",
+        Some(&Row::worst),
+    ));
+    md.push_str(&dem_table(
+        &same_model,
+        limit,
+        "Pareto front, peak error of u_tie",
+        Some(&|r: &Row| r.errors[0].0),
+    ));
+    md.push_str(&dem_table(&same_model, limit, "Every run", None));
+    if !opts.assemblies.is_empty() {
+        let others: Vec<Row> = rows
+            .iter()
+            .filter(|r| r.case.family == "assembly")
+            .cloned()
+            .collect();
+        md.push_str(&dem_table(
+            &others,
+            f64::NAN,
+            &format!(
+                "Coarser assemblies (difference to the {particles}-particle reference: a model difference, not an error; DEM step 0.9 x each one's limit: {})",
+                assembly_notes
+                    .iter()
+                    .map(|(s, n, l)| format!("{s} {n} particles, limit {l:.4e} s"))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            ),
+            None,
+        ));
+    }
+    std::fs::write(out.join("pareto.md"), &md)?;
+    println!("{md}");
+    println!(
+        "work-precision --dem: {} runs in {:.1} s; results in {}",
+        rows.len(),
+        started.elapsed().as_secs_f64(),
+        out.display()
+    );
+    Ok(())
+}
+
+fn write_dem_csv(path: &Path, rows: &[Row], limit: f64) -> Result<()> {
+    let mut s = String::from(
+        "family,case,scheme,iterative,hold,predictor,acceleration,tolerance_N,h_s,dem_time_step_s,dem_engine_step_s,dem_step_over_limit,status,wall_s,mean_iterations,max_iterations,peak_err_u_tie,rms_err_u_tie,peak_err_a_tie,rms_err_a_tie,peak_err_F_tie,rms_err_F_tie,worst_peak_err\n",
+    );
+    for r in rows {
+        let dt = engine_step(r.h, r.case.dem_step);
+        writeln!(
+            s,
+            "{},{},{},{},{},{},\"{}\",{},{:e},{:e},{:e},{:.4},{},{},{},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
+            r.case.family,
+            r.case.label,
+            r.case.scheme,
+            r.case.iterative,
+            r.case.hold,
+            r.case.predictor,
+            r.case.acceleration.replace('"', "'"),
+            r.case.tolerance,
+            r.h,
+            r.case.dem_step,
+            dt,
+            dt / limit,
+            r.status,
+            r.wall,
+            r.mean_iterations,
+            r.max_iterations,
+            r.errors[0].0,
+            r.errors[0].1,
+            r.errors[1].0,
+            r.errors[1].1,
+            r.errors[2].0,
+            r.errors[2].1,
+            r.worst()
+        )?;
+    }
+    std::fs::write(path, s).with_context(|| format!("writing {}", path.display()))?;
+    Ok(())
+}
+
+/// Markdown table of DEM rows: the Pareto front of `error` against wall time, or (None) every
+/// row in sweep order with its status.
+fn dem_table(rows: &[Row], limit: f64, title: &str, error: Option<&dyn Fn(&Row) -> f64>) -> String {
+    let mut list: Vec<&Row> = Vec::new();
+    match error {
+        Some(error) => {
+            let mut ok: Vec<&Row> = rows.iter().filter(|r| r.ok()).collect();
+            ok.sort_by(|a, b| a.wall.total_cmp(&b.wall));
+            for r in ok {
+                if list.last().is_none_or(|f| error(r) < error(f)) {
+                    list.push(r);
+                }
+            }
+        }
+        None => list.extend(rows.iter()),
+    }
+    let mut s = format!("\n{title}:\n\n");
+    s.push_str(
+        "| case | h (s) | DEM engine step (s) | × limit | wall (s) | iterations/step | peak err u_tie | a_tie | F_tie | RMS err u_tie | a_tie | F_tie | status |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for r in list {
+        let dt = engine_step(r.h, r.case.dem_step);
+        let _ = writeln!(
+            s,
+            "| {} | {:e} | {:.3e} | {} | {:.1} | {:.3} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {} |",
+            r.case.label,
+            r.h,
+            dt,
+            if limit.is_finite() {
+                format!("{:.2}", dt / limit)
+            } else {
+                "-".into()
+            },
+            r.wall,
+            r.mean_iterations,
+            r.errors[0].0,
+            r.errors[1].0,
+            r.errors[2].0,
+            r.errors[0].1,
+            r.errors[1].1,
+            r.errors[2].1,
+            if r.status == "ok" { "ok" } else { &r.status }
+        );
+    }
+    s
 }

@@ -532,3 +532,86 @@ fn divergence_guard_stops_explicit_jacobi_above_the_stable_step_before_absurd_va
         "h = {h:.4e} s: no guard stops at step {off_step} (largest |value| on disk {largest_off:.2e}); 1e12 guard at step {on_step} (largest {largest_on:.2e}); 10 mm on u_tie at step {tight_step}"
     );
 }
+
+/// Peak |rail deflection| at crosstie 15 of the monolithic 30-tie track (no coupling) under
+/// `acela-moving-loads` at `alpha` v_cr, the tie and ballast masses scaled by `mass_scale`,
+/// until the first bogie is 3 m past crosstie 15; `shear = false` removes the ballast shear
+/// springs and dampers between neighbouring ties (k_w = c_w = 0).
+fn monolithic_peak(alpha: f64, mass_scale: f64, shear: bool) -> f64 {
+    let v = alpha * critical_speed();
+    let stop = (15.0 * SPACING + 2.73 + 3.0) / v;
+    let name = format!("mono-m{mass_scale}-a{alpha}-{shear}");
+    let shear = if shear { "" } else { ", k_w = 0.0, c_w = 0.0" };
+    let text = format!(
+        r#"
+[experiment]
+stop = {stop:?}
+step = 1e-4
+[[unit]]
+name = "track"
+fmu = "{track}"
+parameters = {{ coupled_tie = 0, train = "acela-moving-loads", speed = {v:?}, tie_mass = {tie:?}, ballast_mass = {ballast:?}{shear} }}
+[output]
+log_every = 1000
+[[output.record]]
+variable = "track.u_rail_15"
+"#,
+        track = common::track().unwrap().display(),
+        tie = TIE_MASS * mass_scale,
+        ballast = 531.4 * mass_scale,
+    );
+    let (_, rows, _, _) = common::run_text(&text, &name, RunOptions::default())
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    rows.iter().map(|r| r[1].abs()).fold(0.0, f64::max)
+}
+
+#[test]
+fn the_fall_of_the_moving_load_response_above_0_7_critical_comes_from_the_support_masses() {
+    if common::track().is_none() {
+        eprintln!("NOT YET: no track.fmu; test skipped");
+        return;
+    }
+    // the monolithic track reproduces the coupled scene's trend (docs/stability.md §4): up to
+    // 0.7 v_cr, then down
+    let speeds = [0.1, 0.3, 0.5, 0.7, 0.8, 0.9];
+    let fryba = |a: f64| 1.0 / (1.0 - a * a).sqrt();
+    let full: Vec<f64> = speeds
+        .iter()
+        .map(|&a| monolithic_peak(a, 1.0, true))
+        .collect();
+    // ties and ballast at 5 % of their mass: the support is nearly the massless foundation of
+    // Fryba's formula, and the amplification keeps growing to 0.9 v_cr
+    let light: Vec<f64> = speeds
+        .iter()
+        .map(|&a| monolithic_peak(a, 0.05, true))
+        .collect();
+    // without the ballast shear springs too (Fryba's foundation has none): Fryba's trend
+    let winkler: Vec<f64> = speeds
+        .iter()
+        .map(|&a| monolithic_peak(a, 0.05, false))
+        .collect();
+    for (k, &a) in speeds.iter().enumerate() {
+        eprintln!(
+            "v = {a} v_cr: full masses {:.4e} m (ratio {:.3}), 5 % masses {:.4e} m (ratio {:.3}), 5 % masses without shear {:.4e} m (ratio {:.3}), Fryba {:.3}",
+            full[k],
+            full[k] / full[0],
+            light[k],
+            light[k] / light[0],
+            winkler[k],
+            winkler[k] / winkler[0],
+            fryba(a) / fryba(speeds[0])
+        );
+    }
+    assert!(
+        full[4] < full[3] && full[5] < full[4],
+        "full masses: {full:?}"
+    );
+    for w in light.windows(2) {
+        assert!(w[1] > w[0], "5 % masses must grow monotonically: {light:?}");
+    }
+    // measured −0.2 % .. −6.5 % of Fryba up to 0.8 v_cr (damping is kept; at 0.9: −20 %)
+    for (k, &a) in speeds.iter().enumerate().take(5) {
+        let ratio = winkler[k] / winkler[0] / (fryba(a) / fryba(speeds[0]));
+        assert!((ratio - 1.0).abs() < 0.1, "v = {a} v_cr: {ratio} of Fryba");
+    }
+}
