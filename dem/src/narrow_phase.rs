@@ -330,6 +330,109 @@ impl Bits {
     }
 }
 
+/// Vertex bit masks of the faces and edges of a polyhedron (bit `k` = vertex `k`; at most
+/// `MAX_VERTICES` = 64 vertices). Derived from the shape, kept outside every saved type: a face
+/// (edge) lies within the band of the local search when its mask is inside the band's vertex
+/// mask, one integer test instead of a walk over its loop.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Topology {
+    face_mask: Vec<u64>,
+    edge_mask: Vec<u64>,
+}
+
+impl Topology {
+    /// Masks of `poly`.
+    pub fn of(poly: &ConvexPolyhedron) -> Self {
+        let face_mask = (0..poly.faces.len())
+            .map(|f| poly.face_loop(f).iter().fold(0u64, |m, &v| m | 1 << v))
+            .collect();
+        let edge_mask = poly
+            .edges
+            .iter()
+            .map(|e| (1u64 << e.a) | (1u64 << e.b))
+            .collect();
+        Topology {
+            face_mask,
+            edge_mask,
+        }
+    }
+}
+
+/// Support values of both bodies along the cached normal: per-vertex projections in the body
+/// frames (unit scale), their extremes and the support overlap `d0` (m).
+struct Supports {
+    na: Vec3,
+    nb: Vec3,
+    da: [f64; MAX_VERTICES],
+    db: [f64; MAX_VERTICES],
+    max_a: f64,
+    min_b: f64,
+    d0: f64,
+}
+
+impl Supports {
+    /// `δ(n0) = max_a n0·a − min_b n0·b` with the projections kept for the local search.
+    #[inline]
+    fn along(a: &ConvexPolyhedron, pa: &Pose, b: &ConvexPolyhedron, pb: &Pose, n0: Vec3) -> Self {
+        let na = pa.r.tr_mul_vec(n0);
+        let nb = pb.r.tr_mul_vec(n0);
+        let mut da = [0.0f64; MAX_VERTICES];
+        let mut db = [0.0f64; MAX_VERTICES];
+        for (d, v) in da.iter_mut().zip(&a.vertices) {
+            *d = na.dot(*v);
+        }
+        for (d, v) in db.iter_mut().zip(&b.vertices) {
+            *d = nb.dot(*v);
+        }
+        let max_a = max4(&da[..a.vertices.len()]);
+        let min_b = -max4_neg(&db[..b.vertices.len()]);
+        let d0 = n0.dot(pa.x) + pa.s * max_a - (n0.dot(pb.x) + pb.s * min_b);
+        Supports {
+            na,
+            nb,
+            da,
+            db,
+            max_a,
+            min_b,
+            d0,
+        }
+    }
+}
+
+/// Largest entry (four accumulators; `max` is exact, so the order does not matter).
+#[inline]
+fn max4(xs: &[f64]) -> f64 {
+    let mut m = [f64::NEG_INFINITY; 4];
+    let chunks = xs.chunks_exact(4);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for k in 0..4 {
+            m[k] = if c[k] > m[k] { c[k] } else { m[k] };
+        }
+    }
+    for &x in rest {
+        m[0] = if x > m[0] { x } else { m[0] };
+    }
+    m[0].max(m[1]).max(m[2].max(m[3]))
+}
+
+/// Largest negated entry, `max_k (−x_k)`.
+#[inline]
+fn max4_neg(xs: &[f64]) -> f64 {
+    let mut m = [f64::NEG_INFINITY; 4];
+    let chunks = xs.chunks_exact(4);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for k in 0..4 {
+            m[k] = if -c[k] > m[k] { -c[k] } else { m[k] };
+        }
+    }
+    for &x in rest {
+        m[0] = if -x > m[0] { -x } else { m[0] };
+    }
+    m[0].max(m[1]).max(m[2].max(m[3]))
+}
+
 struct Best {
     overlap: f64,
     normal: Vec3,
@@ -422,6 +525,22 @@ fn edge_pair_overlap(
     if !(cba * dba < 0.0 && adc * bdc < 0.0 && cba * bdc > 0.0) {
         return None;
     }
+    edge_axis(a, pa, b, pb, ea, eb)
+}
+
+/// Support overlap along `e_A × e_B` (oriented from A to B) for an edge pair that passed the
+/// Minkowski-face test; `None` for (nearly) parallel edges.
+#[inline]
+fn edge_axis(
+    a: &ConvexPolyhedron,
+    pa: &Pose,
+    b: &ConvexPolyhedron,
+    pb: &Pose,
+    ea: usize,
+    eb: usize,
+) -> Option<(f64, Vec3)> {
+    let e1 = &a.edges[ea];
+    let e2 = &b.edges[eb];
     let pa0 = pa.to_world(a.vertices[e1.a as usize]);
     let pa1 = pa.to_world(a.vertices[e1.b as usize]);
     let pb0 = pb.to_world(b.vertices[e2.a as usize]);
@@ -486,27 +605,48 @@ pub fn polyhedron_polyhedron(
     pb: &Pose,
     cache: &mut PlaneCache,
 ) -> Option<ContactGeometry> {
-    let have_axis = cache.feature != Feature::None;
-    if have_axis {
-        let n0 = cache.normal;
-        let d0 = support_max(a, pa, n0) - support_min(b, pb, n0);
-        if d0 < 0.0 {
-            cache.touching = false;
-            return None;
-        }
+    polyhedron_polyhedron_with(a, &Topology::of(a), pa, b, &Topology::of(b), pb, cache)
+}
+
+/// `polyhedron_polyhedron` with the shapes' topologies precomputed (the world keeps one per
+/// shape).
+pub fn polyhedron_polyhedron_with(
+    a: &ConvexPolyhedron,
+    ta: &Topology,
+    pa: &Pose,
+    b: &ConvexPolyhedron,
+    tb: &Topology,
+    pb: &Pose,
+    cache: &mut PlaneCache,
+) -> Option<ContactGeometry> {
+    // Bounding spheres apart: separated. For a pair that was apart the outcome is the same as
+    // the search below would give (a pair that was apart is declared touching only by the
+    // exhaustive search); the cached axis is kept.
+    let reach = a.bounding_radius * pa.s + b.bounding_radius * pb.s;
+    if (pb.x - pa.x).norm_squared() > reach * reach {
+        cache.touching = false;
+        return None;
     }
+    let have_axis = cache.feature != Feature::None;
     let mut fa = FaceNormals::new(a, pa);
     let mut fb = FaceNormals::new(b, pb);
     let mut best = Best::new();
     if have_axis {
+        let sup = Supports::along(a, pa, b, pb, cache.normal);
+        if sup.d0 < 0.0 {
+            cache.touching = false;
+            return None;
+        }
         local_search(
             a,
+            ta,
             pa,
             &mut fa,
             b,
+            tb,
             pb,
             &mut fb,
-            cache.normal,
+            &sup,
             cache.feature,
             &mut best,
         );
@@ -694,9 +834,32 @@ fn full_search(
         let (d, n) = face_b_overlap(a, pa, b, pb, g, n);
         best.offer(d, n, Feature::FaceB(g as u16));
     }
-    for ea in 0..a.edges.len() {
-        for eb in 0..b.edges.len() {
-            if let Some((d, n)) = edge_pair_overlap(a, pa, &mut *fa, b, pb, &mut *fb, ea, eb) {
+    // Gauss-map arcs of B's edges (negated normals) once; the Minkowski-face test of every
+    // edge pair is then four dot products (same arithmetic as `edge_pair_overlap`).
+    let nb = b.edges.len();
+    let mut arc_c = [Vec3::ZERO; 3 * MAX_VERTICES];
+    let mut arc_d = [Vec3::ZERO; 3 * MAX_VERTICES];
+    let mut arc_dxc = [Vec3::ZERO; 3 * MAX_VERTICES];
+    for (k, e2) in b.edges.iter().enumerate() {
+        let c = -fb.get(e2.face_left as usize);
+        let d = -fb.get(e2.face_right as usize);
+        arc_c[k] = c;
+        arc_d[k] = d;
+        arc_dxc[k] = d.cross(c);
+    }
+    for (ea, e1) in a.edges.iter().enumerate() {
+        let an1 = fa.get(e1.face_left as usize);
+        let an2 = fa.get(e1.face_right as usize);
+        let bxa = an2.cross(an1);
+        for eb in 0..nb {
+            let cba = arc_c[eb].dot(bxa);
+            let dba = arc_d[eb].dot(bxa);
+            let adc = an1.dot(arc_dxc[eb]);
+            let bdc = an2.dot(arc_dxc[eb]);
+            if !(cba * dba < 0.0 && adc * bdc < 0.0 && cba * bdc > 0.0) {
+                continue;
+            }
+            if let Some((d, n)) = edge_axis(a, pa, b, pb, ea, eb) {
                 best.offer(d, n, Feature::Edges(ea as u16, eb as u16));
             }
         }
@@ -710,43 +873,28 @@ fn full_search(
 #[allow(clippy::too_many_arguments)]
 fn local_search(
     a: &ConvexPolyhedron,
+    ta: &Topology,
     pa: &Pose,
     fa: &mut FaceNormals,
     b: &ConvexPolyhedron,
+    tb: &Topology,
     pb: &Pose,
     fb: &mut FaceNormals,
-    n0: Vec3,
+    sup: &Supports,
     cached: Feature,
     best: &mut Best,
 ) {
-    let na = pa.r.tr_mul_vec(n0);
-    let nb = pb.r.tr_mul_vec(n0);
-    let mut da = [0.0f64; MAX_VERTICES];
-    let mut db = [0.0f64; MAX_VERTICES];
-    let mut max_a = f64::NEG_INFINITY;
-    for (k, v) in a.vertices.iter().enumerate() {
-        da[k] = na.dot(*v);
-        max_a = max_a.max(da[k]);
-    }
-    let mut min_b = f64::INFINITY;
-    for (k, v) in b.vertices.iter().enumerate() {
-        db[k] = nb.dot(*v);
-        min_b = min_b.min(db[k]);
-    }
-    let d0 = n0.dot(pa.x) + pa.s * max_a - (n0.dot(pb.x) + pb.s * min_b);
+    let (na, nb) = (sup.na, sup.nb);
+    let (max_a, min_b, d0) = (sup.max_a, sup.min_b, sup.d0);
     let eps_a = (LOCAL_SEARCH_EPS * a.bounding_radius * pa.s + d0.max(0.0)) / pa.s;
     let eps_b = (LOCAL_SEARCH_EPS * b.bounding_radius * pb.s + d0.max(0.0)) / pb.s;
-    let mut near_a = Bits::default();
-    let mut near_b = Bits::default();
-    for (k, d) in da.iter().enumerate().take(a.vertices.len()) {
-        if *d >= max_a - eps_a {
-            near_a.set(k);
-        }
+    let mut near_a = 0u64;
+    let mut near_b = 0u64;
+    for (k, d) in sup.da[..a.vertices.len()].iter().enumerate() {
+        near_a |= ((*d >= max_a - eps_a) as u64) << k;
     }
-    for (k, d) in db.iter().enumerate().take(b.vertices.len()) {
-        if *d <= min_b + eps_b {
-            near_b.set(k);
-        }
+    for (k, d) in sup.db[..b.vertices.len()].iter().enumerate() {
+        near_b |= ((*d <= min_b + eps_b) as u64) << k;
     }
     // the cached feature, re-evaluated in the current pose
     match cached {
@@ -768,24 +916,21 @@ fn local_search(
         }
         _ => {}
     }
-    let all_near = |p: &ConvexPolyhedron, f: usize, near: &Bits| {
-        p.face_loop(f).iter().all(|&v| near.get(v as usize))
-    };
-
-    for f in 0..a.faces.len() {
-        if Feature::FaceA(f as u16) != cached
+    let (far_a, far_b) = (!near_a, !near_b);
+    for (f, &mask) in ta.face_mask.iter().enumerate() {
+        if mask & far_a == 0
+            && Feature::FaceA(f as u16) != cached
             && a.faces[f].normal.dot(na) > 0.0
-            && all_near(a, f, &near_a)
         {
             let n = fa.get(f);
             let (d, n) = face_a_overlap(a, pa, b, pb, f, n);
             best.offer(d, n, Feature::FaceA(f as u16));
         }
     }
-    for g in 0..b.faces.len() {
-        if Feature::FaceB(g as u16) != cached
+    for (g, &mask) in tb.face_mask.iter().enumerate() {
+        if mask & far_b == 0
+            && Feature::FaceB(g as u16) != cached
             && b.faces[g].normal.dot(nb) < 0.0
-            && all_near(b, g, &near_b)
         {
             let n = fb.get(g);
             let (d, n) = face_b_overlap(a, pa, b, pb, g, n);
@@ -794,16 +939,16 @@ fn local_search(
     }
     let mut list_ea = [0u16; 3 * MAX_VERTICES];
     let mut n_ea = 0;
-    for (e, edge) in a.edges.iter().enumerate() {
-        if near_a.get(edge.a as usize) && near_a.get(edge.b as usize) {
+    for (e, &mask) in ta.edge_mask.iter().enumerate() {
+        if mask & far_a == 0 {
             list_ea[n_ea] = e as u16;
             n_ea += 1;
         }
     }
     let mut list_eb = [0u16; 3 * MAX_VERTICES];
     let mut n_eb = 0;
-    for (e, edge) in b.edges.iter().enumerate() {
-        if near_b.get(edge.a as usize) && near_b.get(edge.b as usize) {
+    for (e, &mask) in tb.edge_mask.iter().enumerate() {
+        if mask & far_b == 0 {
             list_eb[n_eb] = e as u16;
             n_eb += 1;
         }

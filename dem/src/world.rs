@@ -13,8 +13,8 @@ use crate::error::DemError;
 use crate::integrator::{drift, half_kick, local_damping, world_inertia_mul};
 use crate::math::{Mat3, Quat, Vec3};
 use crate::narrow_phase::{
-    polyhedron_plane, polyhedron_polyhedron, polyhedron_sphere, sphere_plane, sphere_sphere,
-    ContactGeometry, Pose,
+    polyhedron_plane, polyhedron_polyhedron_with, polyhedron_sphere, sphere_plane, sphere_sphere,
+    ContactGeometry, Pose, Topology,
 };
 use crate::probes::{AccelerationSample, ContactRecord, Counterpart, Profile};
 use crate::shape::Shape;
@@ -187,6 +187,8 @@ pub struct World {
     config: SimConfig,
     contacts: ContactTable,
     shapes: Vec<Shape>,
+    /// Per shape: face and edge vertex masks of the narrow phase (derived, not in the state).
+    topology: Vec<Topology>,
     props: Vec<BodyProps>,
     hot: Vec<Hot>,
     walls: Vec<Wall>,
@@ -236,6 +238,7 @@ struct Ctx<'a> {
     angular_velocity: &'a [Vec3],
     rotation: &'a [Mat3],
     shapes: &'a [Shape],
+    topology: &'a [Topology],
     walls: &'a [Wall],
     contacts: &'a ContactTable,
 }
@@ -263,9 +266,15 @@ impl Ctx<'_> {
             (Shape::Sphere { .. }, Shape::Sphere { .. }) => {
                 sphere_sphere(self.position[i], pi.radius, self.position[j], pj.radius)
             }
-            (Shape::Polyhedron(a), Shape::Polyhedron(b)) => {
-                polyhedron_polyhedron(a, &self.pose(i), b, &self.pose(j), &mut h.plane)
-            }
+            (Shape::Polyhedron(a), Shape::Polyhedron(b)) => polyhedron_polyhedron_with(
+                a,
+                &self.topology[pi.shape as usize],
+                &self.pose(i),
+                b,
+                &self.topology[pj.shape as usize],
+                &self.pose(j),
+                &mut h.plane,
+            ),
             (Shape::Polyhedron(a), Shape::Sphere { .. }) => {
                 polyhedron_sphere(a, &self.pose(i), self.position[j], pj.radius)
             }
@@ -433,6 +442,7 @@ impl World {
             config,
             contacts,
             shapes: Vec::new(),
+            topology: Vec::new(),
             props: Vec::new(),
             hot: Vec::new(),
             walls: Vec::new(),
@@ -450,6 +460,10 @@ impl World {
 
     /// Adds a shape to the library.
     pub fn add_shape(&mut self, shape: Shape) -> ShapeId {
+        self.topology.push(match &shape {
+            Shape::Polyhedron(p) => Topology::of(p),
+            Shape::Sphere { .. } => Topology::default(),
+        });
         self.shapes.push(shape);
         self.shapes.len() - 1
     }
@@ -1074,6 +1088,7 @@ impl World {
             angular_velocity,
             rotation,
             shapes: &self.shapes,
+            topology: &self.topology,
             walls: &self.walls,
             contacts: &self.contacts,
         };
@@ -1389,6 +1404,7 @@ impl World {
             angular_velocity: &st.angular_velocity,
             rotation: &self.scratch.rotation,
             shapes: &self.shapes,
+            topology: &self.topology,
             walls: &self.walls,
             contacts: &self.contacts,
         };
