@@ -60,20 +60,7 @@ fn main() {
         let c = cpu() - c0;
         let wall = t0.elapsed().as_secs_f64();
         let mut h = std::collections::hash_map::DefaultHasher::new();
-        let st = w.state();
-        for b in 0..w.body_count() {
-            for v in [
-                st.position[b],
-                st.velocity[b],
-                st.angular_velocity[b],
-                st.force[b],
-                st.torque[b],
-            ] {
-                v.x.to_bits().hash(&mut h);
-                v.y.to_bits().hash(&mut h);
-                v.z.to_bits().hash(&mut h);
-            }
-        }
+        postcard::to_allocvec(w.state()).unwrap().hash(&mut h);
         println!(
             "{name} {threads}t: {:.3} M/CPU-s ({:.2} s CPU, {:.0} % share), hash {:016x}",
             10080.0 * steps as f64 / c / 1e6,

@@ -119,7 +119,7 @@ pub struct ContactHistory {
 ///
 /// `v_rel`: velocity of j relative to i at the contact point (m/s); `m_eff` (kg); `dt` (s);
 /// `damping_unit` = `[2ζ√k_n, 2ζ√k_t]` from the table.
-#[inline]
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub fn contact_force(
     p: &ContactParams,

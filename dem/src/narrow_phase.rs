@@ -363,6 +363,7 @@ impl Topology {
 struct Supports {
     na: Vec3,
     nb: Vec3,
+    /// `da[k]`, `db[k]` are set for the vertices of A and B only.
     da: [f64; MAX_VERTICES],
     db: [f64; MAX_VERTICES],
     max_a: f64,
@@ -605,11 +606,13 @@ pub fn polyhedron_polyhedron(
     pb: &Pose,
     cache: &mut PlaneCache,
 ) -> Option<ContactGeometry> {
-    polyhedron_polyhedron_with(a, &Topology::of(a), pa, b, &Topology::of(b), pb, cache)
+    polyhedron_polyhedron_with(a, &Topology::of(a), pa, b, &Topology::of(b), pb, cache).ok()
 }
 
 /// `polyhedron_polyhedron` with the shapes' topologies precomputed (the world keeps one per
-/// shape).
+/// shape). A separated pair gives `Err(gap)`: the bodies are at least `gap ≥ 0` (m) apart
+/// along the cached axis (or their bounding spheres are), so while their combined motion
+/// stays below `gap` the result stays `Err` and the cache unchanged.
 pub fn polyhedron_polyhedron_with(
     a: &ConvexPolyhedron,
     ta: &Topology,
@@ -618,14 +621,15 @@ pub fn polyhedron_polyhedron_with(
     tb: &Topology,
     pb: &Pose,
     cache: &mut PlaneCache,
-) -> Option<ContactGeometry> {
+) -> Result<ContactGeometry, f64> {
     // Bounding spheres apart: separated. For a pair that was apart the outcome is the same as
     // the search below would give (a pair that was apart is declared touching only by the
     // exhaustive search); the cached axis is kept.
     let reach = a.bounding_radius * pa.s + b.bounding_radius * pb.s;
-    if (pb.x - pa.x).norm_squared() > reach * reach {
+    let d2 = (pb.x - pa.x).norm_squared();
+    if d2 > reach * reach {
         cache.touching = false;
-        return None;
+        return Err(d2.sqrt() - reach);
     }
     let have_axis = cache.feature != Feature::None;
     let mut fa = FaceNormals::new(a, pa);
@@ -635,7 +639,7 @@ pub fn polyhedron_polyhedron_with(
         let sup = Supports::along(a, pa, b, pb, cache.normal);
         if sup.d0 < 0.0 {
             cache.touching = false;
-            return None;
+            return Err(-sup.d0);
         }
         local_search(
             a,
@@ -679,14 +683,14 @@ pub fn polyhedron_polyhedron_with(
     cache.feature = best.feature;
     if best.overlap <= 0.0 {
         cache.touching = false;
-        return None;
+        return Err(-best.overlap);
     }
     cache.touching = true;
     let n = best.normal;
     let (point, patch) = contact_point(a, pa, b, pb, &best);
     let s_a = support_max(a, pa, n);
     let mid = s_a - 0.5 * best.overlap;
-    Some(ContactGeometry {
+    Ok(ContactGeometry {
         normal: n,
         overlap: best.overlap,
         point: point - n * (n.dot(point) - mid),

@@ -25,6 +25,11 @@ use std::time::Instant;
 /// Smallest chunk of bodies or pairs handed to one rayon task.
 const PAR_MIN_LEN: usize = 512;
 
+/// Safety margin of the separation skip (m): absolute part and part per metre of the pair's
+/// bounding radii (covers the rounding of the support values, ≈ 1e-16 relative).
+const APART_MARGIN_ABS: f64 = 1e-12;
+const APART_MARGIN_REL: f64 = 1e-9;
+
 /// Simulation settings.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SimConfig {
@@ -179,6 +184,12 @@ struct Scratch {
     wall_start: Vec<u32>,
     contact_force: Vec<Vec3>,
     contact_torque: Vec<Vec3>,
+    /// Per body: bound on how far any point of it has moved since the last list build (m),
+    /// `Σ (|v| + |ω| r) Δt` with rounding allowance; polyhedra only.
+    motion: Vec<f64>,
+    /// Per listed pair: the pair is provably still apart while `motion_i + motion_j` stays
+    /// below this (m); −∞ = evaluate.
+    apart_until: Vec<f64>,
     valid: bool,
 }
 
@@ -239,6 +250,7 @@ struct Ctx<'a> {
     rotation: &'a [Mat3],
     shapes: &'a [Shape],
     topology: &'a [Topology],
+    motion: &'a [f64],
     walls: &'a [Wall],
     contacts: &'a ContactTable,
 }
@@ -274,7 +286,8 @@ impl Ctx<'_> {
                 &self.topology[pj.shape as usize],
                 &self.pose(j),
                 &mut h.plane,
-            ),
+            )
+            .ok(),
             (Shape::Polyhedron(a), Shape::Sphere { .. }) => {
                 polyhedron_sphere(a, &self.pose(i), self.position[j], pj.radius)
             }
@@ -285,6 +298,97 @@ impl Ctx<'_> {
                 })
             }
         }
+    }
+
+    /// `pair_geometry` that skips a polyhedron pair known to be still apart: a pair found
+    /// `gap` apart stays apart while its bodies together move less than `gap`, and the narrow
+    /// phase would then return `None` with the cache unchanged, so skipping gives the same
+    /// state bit for bit. `apart_until` is the pair's entry of `Scratch::apart_until`.
+    #[inline]
+    fn pair_geometry_skip(
+        &self,
+        i: usize,
+        j: usize,
+        h: &mut ContactHistory,
+        apart_until: &mut f64,
+    ) -> Option<ContactGeometry> {
+        let (pi, pj) = (&self.hot[i], &self.hot[j]);
+        if !(pi.poly && pj.poly) {
+            return self.pair_geometry(i, j, h);
+        }
+        let (Shape::Polyhedron(a), Shape::Polyhedron(b)) = (
+            &self.shapes[pi.shape as usize],
+            &self.shapes[pj.shape as usize],
+        ) else {
+            return self.pair_geometry(i, j, h);
+        };
+        let moved = self.motion[i] + self.motion[j];
+        if moved < *apart_until {
+            return None;
+        }
+        match polyhedron_polyhedron_with(
+            a,
+            &self.topology[pi.shape as usize],
+            &self.pose(i),
+            b,
+            &self.topology[pj.shape as usize],
+            &self.pose(j),
+            &mut h.plane,
+        ) {
+            Ok(g) => {
+                *apart_until = f64::NEG_INFINITY;
+                Some(g)
+            }
+            Err(gap) => {
+                let margin = APART_MARGIN_ABS + APART_MARGIN_REL * (pi.radius + pj.radius);
+                *apart_until = moved + (gap - margin);
+                None
+            }
+        }
+    }
+
+    /// Sphere–sphere pair, geometry and law in one (the same arithmetic as `sphere_sphere`
+    /// followed by `pair_law`, without the patch and rocking terms, which are zero for spheres).
+    /// `None` when apart (history released).
+    #[inline(always)]
+    fn sphere_pair(&self, i: usize, j: usize, h: &mut ContactHistory, dt: f64) -> Option<PairOut> {
+        let (pi, pj) = (&self.hot[i], &self.hot[j]);
+        let (xi, xj) = (self.position[i], self.position[j]);
+        let d = xj - xi;
+        let d2 = d.norm_squared();
+        let rs = pi.radius + pj.radius;
+        if d2 >= rs * rs {
+            release(h);
+            return None;
+        }
+        let dist = d2.sqrt();
+        let normal = if dist > 0.0 {
+            d * (1.0 / dist)
+        } else {
+            Vec3::new(0.0, 0.0, 1.0)
+        };
+        let overlap = rs - dist;
+        let point = xi + normal * (pi.radius - 0.5 * overlap);
+        let ri = point - xi;
+        let rj = point - xj;
+        let vi = self.velocity[i] + self.angular_velocity[i].cross(ri);
+        let vj = self.velocity[j] + self.angular_velocity[j].cross(rj);
+        let m_eff = 1.0 / (pi.inv_mass + pj.inv_mass);
+        let (mi, mj) = (pi.material as usize, pj.material as usize);
+        let params = self.contacts.get(mi, mj);
+        let du = self.contacts.damping_unit(mi, mj);
+        let f = contact_force(params, du, normal, overlap, vj - vi, m_eff, dt, h);
+        Some(PairOut {
+            force: f,
+            torque_i: ri.cross(-f),
+            torque_j: rj.cross(f),
+        })
+    }
+
+    /// History update of a pair that does not touch (same as `pair_law` with no geometry).
+    #[inline]
+    fn release_pair(&self, h: &mut ContactHistory) {
+        release(h);
     }
 
     #[inline]
@@ -850,9 +954,11 @@ impl World {
             // the state back untouched, so the run continues bit-identically.
             let saved = self.state.clone();
             let profile = self.profile;
-            let r = self.compute_forces(0.0);
+            let r = self.compute_forces(0.0, None);
             self.state = saved;
             self.profile = profile;
+            // the separation bounds belong to the caches just discarded
+            self.scratch.apart_until.fill(f64::NEG_INFINITY);
             r?;
         } else {
             self.prepared = false;
@@ -1001,6 +1107,11 @@ impl World {
             .resize(self.state.wall_pairs.len(), WallOut::default());
         s.contact_force.resize(n, Vec3::ZERO);
         s.contact_torque.resize(n, Vec3::ZERO);
+        s.motion.clear();
+        s.motion.resize(n, 0.0);
+        s.apart_until.clear();
+        s.apart_until
+            .resize(self.state.pairs.len(), f64::NEG_INFINITY);
         s.valid = true;
     }
 
@@ -1014,7 +1125,7 @@ impl World {
         if self.state.forces_valid {
             // bodies were added to a running world: recompute forces without time passing
         }
-        self.compute_forces(0.0)?;
+        self.compute_forces(0.0, None)?;
         self.check_initial_overlaps()?;
         self.state.forces_valid = true;
         self.prepared = true;
@@ -1052,10 +1163,19 @@ impl World {
 
     /// Pair forces, wall forces and per-body sums at the current configuration.
     /// `dt_shear` is the time over which tangential springs are incremented (0 at preparation).
-    fn compute_forces(&mut self, dt_shear: f64) -> Result<(), DemError> {
+    /// With `kick = Some(h)` the same pass over the bodies also applies the closing half kick
+    /// `v += h F/m` (step pipeline); returns the largest squared speed after it (m²/s²).
+    ///
+    /// Summation order per body, the same in both paths: pairs where it is second (list
+    /// order), pairs where it is first (list order), walls (list order). One thread scatters
+    /// each pair's force straight into the per-body sums in list order, which is that order
+    /// (the list is sorted by (i, j)); several threads write per-pair results and gather them
+    /// per body. Both give the same bits.
+    fn compute_forces(&mut self, dt_shear: f64, kick: Option<f64>) -> Result<f64, DemError> {
         if !self.scratch.valid {
             self.build_sum_index();
         }
+        let serial = rayon::current_num_threads() == 1;
         let t0 = Instant::now();
         let State {
             position,
@@ -1079,6 +1199,8 @@ impl World {
             wall_start,
             contact_force,
             contact_torque,
+            motion,
+            apart_until,
             ..
         } = &mut self.scratch;
         let ctx = Ctx {
@@ -1089,6 +1211,7 @@ impl World {
             rotation,
             shapes: &self.shapes,
             topology: &self.topology,
+            motion: &*motion,
             walls: &self.walls,
             contacts: &self.contacts,
         };
@@ -1098,9 +1221,10 @@ impl World {
             pairs
                 .par_iter_mut()
                 .zip(geometry.par_iter_mut())
+                .zip(apart_until.par_iter_mut())
                 .with_min_len(PAR_MIN_LEN)
-                .for_each(|(p, g)| {
-                    *g = ctx.pair_geometry(p.i as usize, p.j as usize, &mut p.history)
+                .for_each(|((p, g), until)| {
+                    *g = ctx.pair_geometry_skip(p.i as usize, p.j as usize, &mut p.history, until)
                 });
             wall_pairs
                 .par_iter_mut()
@@ -1127,14 +1251,64 @@ impl World {
             let t2 = Instant::now();
             self.profile.narrow_phase += (t1 - t0).as_secs_f64();
             self.profile.contact_law += (t2 - t1).as_secs_f64();
+        } else if serial {
+            contact_force.fill(Vec3::ZERO);
+            contact_torque.fill(Vec3::ZERO);
+            for ((p, out), until) in pairs
+                .iter_mut()
+                .zip(pair_out.iter_mut())
+                .zip(apart_until.iter_mut())
+            {
+                let (i, j) = (p.i as usize, p.j as usize);
+                if !ctx.hot[i].poly && !ctx.hot[j].poly {
+                    if let Some(o) = ctx.sphere_pair(i, j, &mut p.history, dt_shear) {
+                        contact_force[j] += o.force;
+                        contact_torque[j] += o.torque_j;
+                        contact_force[i] -= o.force;
+                        contact_torque[i] += o.torque_i;
+                        *out = o;
+                    }
+                    continue;
+                }
+                let g = ctx.pair_geometry_skip(i, j, &mut p.history, until);
+                if g.is_none() {
+                    // The gather adds this pair's zeros; skipping them gives the same bits, as
+                    // a sum started at +0 never becomes −0 (x ± 0 = x for every other x).
+                    ctx.release_pair(&mut p.history);
+                    continue;
+                }
+                let o = ctx.pair_law(i, j, g, &mut p.history, dt_shear);
+                contact_force[j] += o.force;
+                contact_torque[j] += o.torque_j;
+                contact_force[i] -= o.force;
+                contact_torque[i] += o.torque_i;
+                // kept for the `contacts()` probe, which reads touching pairs only
+                *out = o;
+            }
+            for (p, out) in wall_pairs.iter_mut().zip(wall_out.iter_mut()) {
+                let (b, w) = (p.i as usize, p.j as usize);
+                let g = ctx.wall_geometry(b, w);
+                let o = ctx.wall_law(b, w, g, &mut p.history, dt_shear);
+                contact_force[b] += o.force;
+                contact_torque[b] += o.torque;
+                *out = o;
+            }
+            self.profile.narrow_phase += t0.elapsed().as_secs_f64();
         } else {
             pairs
                 .par_iter_mut()
                 .zip(pair_out.par_iter_mut())
+                .zip(apart_until.par_iter_mut())
                 .with_min_len(PAR_MIN_LEN)
-                .for_each(|(p, out)| {
+                .for_each(|((p, out), until)| {
                     let (i, j) = (p.i as usize, p.j as usize);
-                    let g = ctx.pair_geometry(i, j, &mut p.history);
+                    if !ctx.hot[i].poly && !ctx.hot[j].poly {
+                        *out = ctx
+                            .sphere_pair(i, j, &mut p.history, dt_shear)
+                            .unwrap_or_default();
+                        return;
+                    }
+                    let g = ctx.pair_geometry_skip(i, j, &mut p.history, until);
                     *out = ctx.pair_law(i, j, g, &mut p.history, dt_shear);
                 });
             wall_pairs
@@ -1150,6 +1324,7 @@ impl World {
             self.profile.narrow_phase += t0.elapsed().as_secs_f64();
         }
         let t3 = Instant::now();
+        let gathered = !(serial && !self.profiling);
         let gravity = self.config.gravity;
         let alpha = self.config.local_damping;
         let loads = &self.loads;
@@ -1161,31 +1336,38 @@ impl World {
         let wall_start = &*wall_start;
         let rotation = &*rotation;
         let props = &self.props;
-        let bad = force
+        let (bad, vmax2) = force
             .par_iter_mut()
             .zip(torque.par_iter_mut())
             .zip(contact_force.par_iter_mut())
             .zip(contact_torque.par_iter_mut())
+            .zip(velocity.par_iter_mut())
+            .zip(angular_velocity.par_iter_mut())
             .with_min_len(PAR_MIN_LEN)
             .enumerate()
-            .map(|(b, (((f_out, t_out), cf), ct))| {
-                let mut f = Vec3::ZERO;
-                let mut t = Vec3::ZERO;
-                for o in &pair_out[first_start[b] as usize..first_start[b + 1] as usize] {
-                    f -= o.force;
-                    t += o.torque_i;
-                }
-                for &k in &second_list[second_start[b] as usize..second_start[b + 1] as usize] {
-                    let o = &pair_out[k as usize];
-                    f += o.force;
-                    t += o.torque_j;
-                }
-                for o in &wall_out[wall_start[b] as usize..wall_start[b + 1] as usize] {
-                    f += o.force;
-                    t += o.torque;
-                }
-                *cf = f;
-                *ct = t;
+            .map(|(b, (((((f_out, t_out), cf), ct), v), w))| {
+                let (mut f, mut t) = if gathered {
+                    let mut f = Vec3::ZERO;
+                    let mut t = Vec3::ZERO;
+                    for &k in &second_list[second_start[b] as usize..second_start[b + 1] as usize] {
+                        let o = &pair_out[k as usize];
+                        f += o.force;
+                        t += o.torque_j;
+                    }
+                    for o in &pair_out[first_start[b] as usize..first_start[b + 1] as usize] {
+                        f -= o.force;
+                        t += o.torque_i;
+                    }
+                    for o in &wall_out[wall_start[b] as usize..wall_start[b + 1] as usize] {
+                        f += o.force;
+                        t += o.torque;
+                    }
+                    *cf = f;
+                    *ct = t;
+                    (f, t)
+                } else {
+                    (*cf, *ct)
+                };
                 let p = &props[b];
                 if p.is_dynamic() {
                     f += gravity * p.mass;
@@ -1201,20 +1383,27 @@ impl World {
                         && touching
                         && (cf.norm_squared() > 0.0 || ct.norm_squared() > 0.0)
                     {
-                        f = local_damping(f, velocity[b], alpha);
-                        t = local_damping(t, angular_velocity[b], alpha);
+                        f = local_damping(f, *v, alpha);
+                        t = local_damping(t, *w, alpha);
                     }
                 }
                 *f_out = f;
                 *t_out = t;
-                if f.is_finite() && t.is_finite() {
-                    usize::MAX
-                } else {
-                    b
+                if !(f.is_finite() && t.is_finite()) {
+                    return (b, 0.0);
+                }
+                match kick {
+                    Some(h) => {
+                        half_kick(p, &rotation[b], f, t, h, v, w);
+                        (usize::MAX, v.norm_squared())
+                    }
+                    None => (usize::MAX, 0.0),
                 }
             })
-            .min()
-            .unwrap_or(usize::MAX);
+            .reduce(
+                || (usize::MAX, 0.0),
+                |a, b| (a.0.min(b.0), nan_max(a.1, b.1)),
+            );
         self.profile.force_sum += t3.elapsed().as_secs_f64();
         if bad != usize::MAX {
             return Err(DemError::NonFiniteForce {
@@ -1223,7 +1412,7 @@ impl World {
                 step: self.state.step,
             });
         }
-        Ok(())
+        Ok(vmax2)
     }
 
     /// Advances one time step.
@@ -1244,6 +1433,9 @@ impl World {
 
     fn step_inner(&mut self) -> Result<(), DemError> {
         self.prepare()?;
+        if self.scratch.motion.len() != self.props.len() {
+            self.build_sum_index();
+        }
         let dt = self.config.time_step;
         let h = 0.5 * dt;
         let t0 = Instant::now();
@@ -1267,11 +1459,19 @@ impl World {
                 .zip(velocity.par_iter_mut())
                 .zip(angular_velocity.par_iter_mut())
                 .zip(self.scratch.rotation.par_iter_mut())
+                .zip(self.scratch.motion.par_iter_mut())
                 .with_min_len(PAR_MIN_LEN)
                 .enumerate()
-                .map(|(b, ((((x, q), v), w), r))| {
+                .map(|(b, (((((x, q), v), w), r), m))| {
                     let p = &props[b];
                     half_kick(p, r, force[b], torque[b], h, v, w);
+                    if p.is_polyhedron && !matches!(p.motion, Motion::Fixed) {
+                        // bound on the displacement of any point this step (drift below uses
+                        // these v and ω), with allowance for the rounding of x, q and the sum
+                        let step = (v.norm() + w.norm() * p.radius) * dt * (1.0 + 1e-12);
+                        let slack = 1e-15 * (1.0 + x.max_abs() + p.radius) + 4e-16 * *m;
+                        *m += step + slack;
+                    }
                     drift(p, dt, x, q, r, *v, w);
                     let mut d = (*x - verlet_position[b]).norm();
                     if p.large {
@@ -1292,30 +1492,8 @@ impl World {
             self.rebuild();
         }
         self.profile.broad_phase += t1.elapsed().as_secs_f64();
-        self.compute_forces(dt)?;
-        let t2 = Instant::now();
-        let vmax2 = {
-            let State {
-                velocity,
-                angular_velocity,
-                force,
-                torque,
-                ..
-            } = &mut self.state;
-            let props = &self.props;
-            let rotation = &self.scratch.rotation;
-            velocity
-                .par_iter_mut()
-                .zip(angular_velocity.par_iter_mut())
-                .with_min_len(PAR_MIN_LEN)
-                .enumerate()
-                .map(|(b, (v, w))| {
-                    half_kick(&props[b], &rotation[b], force[b], torque[b], h, v, w);
-                    v.norm_squared()
-                })
-                .reduce(|| 0.0, nan_max)
-        };
-        self.profile.integration += t2.elapsed().as_secs_f64();
+        // forces at the new configuration, summed per body, and the closing half kick
+        let vmax2 = self.compute_forces(dt, Some(h))?;
         self.profile.steps += 1;
         if !(vmax2 <= self.config.speed_limit * self.config.speed_limit) {
             let (body, speed) = self
@@ -1405,6 +1583,7 @@ impl World {
             rotation: &self.scratch.rotation,
             shapes: &self.shapes,
             topology: &self.topology,
+            motion: &self.scratch.motion,
             walls: &self.walls,
             contacts: &self.contacts,
         };
