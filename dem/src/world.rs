@@ -1324,7 +1324,7 @@ impl World {
             self.profile.narrow_phase += t0.elapsed().as_secs_f64();
         }
         let t3 = Instant::now();
-        let gathered = !(serial && !self.profiling);
+        let gathered = !serial || self.profiling;
         let gravity = self.config.gravity;
         let alpha = self.config.local_damping;
         let loads = &self.loads;
