@@ -225,10 +225,14 @@ struct Hot {
     shape: u32,
     material: u32,
     poly: bool,
+    /// A free dynamic sphere (isotropic inertia, no locks, no point loads): its kicks and drift
+    /// reduce to `v += h F/m`, `ω += h τ/J`, `x += Δt v`, done from this struct alone.
+    plain_sphere: bool,
 }
 
 impl Hot {
-    fn of(p: &BodyProps) -> Hot {
+    fn of(p: &BodyProps, loads: &[PointLoad]) -> Hot {
+        let j = p.inertia;
         Hot {
             radius: p.radius,
             inv_mass: p.inv_mass,
@@ -238,6 +242,15 @@ impl Hot {
             shape: p.shape,
             material: p.material,
             poly: p.is_polyhedron,
+            plain_sphere: matches!(p.motion, Motion::Dynamic)
+                && !p.is_polyhedron
+                && !p.large
+                && j.x == j.y
+                && j.y == j.z
+                && p.inv_inertia.x == p.inv_inertia.max_abs()
+                && !p.locked_translation.iter().any(|&l| l)
+                && !p.locked_rotation.iter().any(|&l| l)
+                && loads.is_empty(),
         }
     }
 }
@@ -639,7 +652,7 @@ impl World {
             large: radius > self.config.large_body_radius,
             input_rotation,
         });
-        self.hot.push(Hot::of(&self.props[id]));
+        self.hot.push(Hot::of(&self.props[id], &[]));
         let q = spec.orientation.mul(input_rotation).normalized();
         let st = &mut self.state;
         st.position.push(spec.position);
@@ -699,6 +712,7 @@ impl World {
                 force: l.force,
             })
             .collect();
+        self.hot[body] = Hot::of(&self.props[body], &self.loads[body]);
         Ok(())
     }
 
@@ -716,7 +730,7 @@ impl World {
         } else {
             Vec3::ZERO
         };
-        self.hot[body] = Hot::of(p);
+        self.hot[body] = Hot::of(p, &self.loads[body]);
         match motion {
             Motion::Fixed => {
                 self.state.velocity[body] = Vec3::ZERO;
@@ -785,6 +799,7 @@ impl World {
         })?;
         p.locked_translation = translation;
         p.locked_rotation = rotation;
+        self.hot[body] = Hot::of(p, &self.loads[body]);
         Ok(())
     }
 
@@ -1336,6 +1351,7 @@ impl World {
         let wall_start = &*wall_start;
         let rotation = &*rotation;
         let props = &self.props;
+        let hot = &self.hot;
         let (bad, vmax2) = force
             .par_iter_mut()
             .zip(torque.par_iter_mut())
@@ -1368,6 +1384,33 @@ impl World {
                 } else {
                     (*cf, *ct)
                 };
+                let k = &hot[b];
+                if k.plain_sphere {
+                    // the general branch below for a free sphere, same arithmetic
+                    f += gravity * k.mass;
+                    if alpha > 0.0
+                        && (first_start[b] != first_start[b + 1]
+                            || second_start[b] != second_start[b + 1]
+                            || wall_start[b] != wall_start[b + 1])
+                        && (cf.norm_squared() > 0.0 || ct.norm_squared() > 0.0)
+                    {
+                        f = local_damping(f, *v, alpha);
+                        t = local_damping(t, *w, alpha);
+                    }
+                    *f_out = f;
+                    *t_out = t;
+                    if !(f.is_finite() && t.is_finite()) {
+                        return (b, 0.0);
+                    }
+                    return match kick {
+                        Some(h) => {
+                            *v += f * (h * k.inv_mass);
+                            *w += t * (h * k.inv_inertia_max);
+                            (usize::MAX, v.norm_squared())
+                        }
+                        None => (usize::MAX, 0.0),
+                    };
+                }
                 let p = &props[b];
                 if p.is_dynamic() {
                     f += gravity * p.mass;
@@ -1440,6 +1483,7 @@ impl World {
         let h = 0.5 * dt;
         let t0 = Instant::now();
         // kick, drift, and the largest displacement since the last list build, in one pass
+        // (squared: largest |Δx|² since the build)
         let moved = {
             let State {
                 position,
@@ -1453,6 +1497,7 @@ impl World {
                 ..
             } = &mut self.state;
             let props = &self.props;
+            let hot = &self.hot;
             position
                 .par_iter_mut()
                 .zip(orientation.par_iter_mut())
@@ -1463,6 +1508,14 @@ impl World {
                 .with_min_len(PAR_MIN_LEN)
                 .enumerate()
                 .map(|(b, (((((x, q), v), w), r), m))| {
+                    let k = &hot[b];
+                    if k.plain_sphere {
+                        // `half_kick` and `drift` of a free sphere, same arithmetic
+                        *v += force[b] * (h * k.inv_mass);
+                        *w += torque[b] * (h * k.inv_inertia_max);
+                        *x += *v * dt;
+                        return (*x - verlet_position[b]).norm_squared();
+                    }
                     let p = &props[b];
                     half_kick(p, r, force[b], torque[b], h, v, w);
                     if p.is_polyhedron && !matches!(p.motion, Motion::Fixed) {
@@ -1473,12 +1526,14 @@ impl World {
                         *m += step + slack;
                     }
                     drift(p, dt, x, q, r, *v, w);
-                    let mut d = (*x - verlet_position[b]).norm();
                     if p.large {
+                        let mut d = (*x - verlet_position[b]).norm();
                         let dq = q.mul(verlet_orientation[b].conjugate());
                         d += dq.angle() * p.radius;
+                        d * d
+                    } else {
+                        (*x - verlet_position[b]).norm_squared()
                     }
-                    d
                 })
                 .reduce(|| 0.0, nan_max)
         };
@@ -1488,7 +1543,7 @@ impl World {
         self.profile.integration += (t1 - t0).as_secs_f64();
         // broad phase: rebuild only when some body moved more than skin/2
         let half_skin = 0.5 * self.config.verlet_skin;
-        if self.needs_rebuild || !(moved <= half_skin) {
+        if self.needs_rebuild || !(moved <= half_skin * half_skin) {
             self.rebuild();
         }
         self.profile.broad_phase += t1.elapsed().as_secs_f64();
