@@ -355,6 +355,124 @@ fn box_walls(g: &Geometry) -> Vec<Wall> {
     ]
 }
 
+/// The crosstie is guided by the rails: its fastenings hold it along x (gauge) and y
+/// (longitudinal creep resistance) and against rotation (the two rails clamped on its top; the
+/// single-rail track model loads both seats alike). Only vertical translation is free.
+pub const TIE_LOCKED_TRANSLATION: [bool; 3] = [true, true, false];
+/// See [`TIE_LOCKED_TRANSLATION`]: all three rotations of the crosstie are locked.
+pub const TIE_LOCKED_ROTATION: [bool; 3] = [true, true, true];
+
+/// Highest vertex (z, m) of particle `p` at pose `q` inside the crosstie's footprint
+/// (|x| < L/2 + 2 mm, |y| < W/2 + 2 mm, tie centred at x = y = 0); −∞ when none.
+fn footprint_top(shapes: &[LibraryShape], g: &Geometry, p: &Particle, q: &Pose) -> f64 {
+    let poly = &shapes[p.shape as usize].polyhedron;
+    let rot = q.orientation.mul(poly.input_rotation);
+    let pad = 0.002;
+    poly.vertices
+        .iter()
+        .map(|v| q.position + rot.rotate(*v * p.size))
+        .filter(|w| w.x.abs() < 0.5 * g.tie_length + pad && w.y.abs() < 0.5 * g.tie_width + pad)
+        .map(|w| w.z)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// Seats a level, guided crosstie with its bottom at `tie_bottom` + 2 mm (raised in 5 mm steps
+/// while a particle still cuts into it) on the particles at `poses`, settles it under the seating
+/// load with full friction and preparation damping, removes the load and settles under the tie's
+/// weight with the dynamic contact law, then takes one undamped step. Returns the world and
+/// (settled, KE per particle, unbalanced ratio).
+#[allow(clippy::too_many_arguments)]
+fn seat_tie(
+    spec: &PrepSpec,
+    config: SimConfig,
+    shapes: &[LibraryShape],
+    particles: &[Particle],
+    poses: &[Pose],
+    walls: &[Wall],
+    tie_bottom: f64,
+    say: &mut dyn FnMut(String),
+) -> Result<(World, bool, f64, f64), AssemblyError> {
+    let g = spec.geometry;
+    let tie_half = Vec3::new(0.5 * g.tie_length, 0.5 * g.tie_width, 0.5 * g.tie_height);
+    let n = particles.len();
+    let mut tie_pose = Pose {
+        position: Vec3::new(0.0, 0.0, tie_bottom + tie_half.z + 0.002),
+        orientation: dem::Quat::IDENTITY,
+        velocity: Vec3::ZERO,
+    };
+    let seat_contact = ContactParams {
+        damping_ratio: spec.preparation_damping,
+        ..spec.contact
+    };
+    let tie = n;
+    let mut raised = 0;
+    let mut world = loop {
+        let mut w = build_world(
+            config,
+            seat_contact,
+            shapes,
+            particles,
+            poses,
+            spec.density,
+            &g,
+            walls,
+            Some(tie_pose),
+        )
+        .map_err(eng("seating"))?;
+        match w.initialize() {
+            Ok(()) => break w,
+            Err(DemError::InitialOverlap { body_b, .. }) if body_b == tie && raised < 20 => {
+                tie_pose.position.z += 0.005;
+                raised += 1;
+            }
+            Err(e) => return Err(eng("seating")(e)),
+        }
+    };
+    world
+        .set_local_damping(spec.local_damping)
+        .map_err(eng("seating"))?;
+    let seat = |f: f64| {
+        let half = 0.5 * f;
+        [
+            dem::PointLoad {
+                point: Vec3::new(-g.rail_seat, 0.0, tie_half.z),
+                force: Vec3::new(0.0, 0.0, -half),
+            },
+            dem::PointLoad {
+                point: Vec3::new(g.rail_seat, 0.0, tie_half.z),
+                force: Vec3::new(0.0, 0.0, -half),
+            },
+        ]
+    };
+    world
+        .set_point_loads(tie, &seat(spec.seating_load))
+        .map_err(eng("seating"))?;
+    let (_, ke, ub) =
+        settle_until(&mut world, n, spec, spec.max_settle_time, 0.05).map_err(eng("seating"))?;
+    say(format!(
+        "seating under {:.0} N (level tie, raised {raised} × 5 mm): tie bottom at z = {:.4} m, KE/particle {ke:.2e} J, unbalanced {ub:.3}",
+        spec.seating_load,
+        world.position(tie).z - tie_half.z
+    ));
+    // final settling under the tie's own weight with the dynamic contact law
+    world.set_point_loads(tie, &[]).map_err(eng("settling"))?;
+    world
+        .set_contact_table(ContactTable::uniform(1, spec.contact))
+        .map_err(eng("settling"))?;
+    let (settled, ke, ub) =
+        settle_until(&mut world, n, spec, spec.max_settle_time, 0.05).map_err(eng("settling"))?;
+    say(format!(
+        "settled = {settled}: KE/particle {ke:.2e} J (limit {:.0e}), unbalanced {ub:.4} (limit {}), tie bottom z = {:.4} m",
+        spec.kinetic_energy_per_particle,
+        spec.unbalanced_ratio,
+        world.position(tie).z - tie_half.z
+    ));
+    world.set_local_damping(0.0).map_err(eng("settling"))?;
+    // one undamped step so that the stored forces belong to the dynamic law
+    world.run(1).map_err(eng("settling"))?;
+    Ok((world, settled, ke, ub))
+}
+
 /// Pose and velocity of one body for rebuilding a world.
 #[derive(Clone, Copy)]
 struct Pose {
@@ -397,12 +515,13 @@ fn build_world(
         let ts = tie_shape(geometry)?;
         let rho = geometry.tie_mass / ts.volume;
         let id = w.add_shape(Shape::Polyhedron(Box::new(ts)));
-        w.add_body(
-            BodySpec::new(id, t.position)
-                .density(rho)
-                .orientation(t.orientation)
-                .velocity(t.velocity),
-        )?;
+        let mut spec = BodySpec::new(id, t.position)
+            .density(rho)
+            .orientation(t.orientation)
+            .velocity(t.velocity);
+        spec.locked_translation = TIE_LOCKED_TRANSLATION;
+        spec.locked_rotation = TIE_LOCKED_ROTATION;
+        w.add_body(spec)?;
     }
     Ok(w)
 }
@@ -706,25 +825,13 @@ impl Assembly {
         );
         // shoulder shaping and the tie pocket: keep particles below the target surface and
         // particles with no vertex inside the tie's footprint above its design bottom
-        let tie_half = Vec3::new(0.5 * g.tie_length, 0.5 * g.tie_width, 0.5 * g.tie_height);
         let poses = poses_of(&world, placed);
-        let footprint_top = |p: &Particle, q: &Pose| -> f64 {
-            let poly = &shapes[p.shape as usize].polyhedron;
-            let rot = q.orientation.mul(poly.input_rotation);
-            let pad = 0.002;
-            poly.vertices
-                .iter()
-                .map(|v| q.position + rot.rotate(*v * p.size))
-                .filter(|w| w.x.abs() < tie_half.x + pad && w.y.abs() < tie_half.y + pad)
-                .map(|w| w.z)
-                .fold(f64::NEG_INFINITY, f64::max)
-        };
         let mut keep_p = Vec::new();
         let mut keep_q = Vec::new();
         let mut tie_bottom = g.depth_below_tie;
         for (p, q) in particles.iter().zip(&poses) {
             let x = q.position;
-            let top = footprint_top(p, q);
+            let top = footprint_top(&shapes, &g, p, q);
             if x.z <= g.surface(x.x) && top <= g.depth_below_tie {
                 keep_p.push(*p);
                 keep_q.push(*q);
@@ -738,89 +845,21 @@ impl Assembly {
             format!("shoulder shaping and tie pocket: {n} of {generated} particles kept"),
             &mut log,
         );
-        // seat the crosstie: dynamic, seating load, full friction; raised in 5 mm steps if an
-        // edge of a particle still cuts into it
-        let mut tie_pose = Pose {
-            position: Vec3::new(0.0, 0.0, tie_bottom + tie_half.z + 0.002),
-            orientation: dem::Quat::IDENTITY,
-            velocity: Vec3::ZERO,
-        };
-        let seat_contact = ContactParams {
-            damping_ratio: spec.preparation_damping,
-            ..spec.contact
-        };
-        let tie = n;
-        let mut raised = 0;
-        world = loop {
-            let mut w = build_world(
-                config,
-                seat_contact,
-                &shapes,
-                &particles,
-                &keep_q,
-                spec.density,
-                &g,
-                &walls,
-                Some(tie_pose),
-            )
-            .map_err(eng("seating"))?;
-            match w.initialize() {
-                Ok(()) => break w,
-                Err(DemError::InitialOverlap { body_b, .. }) if body_b == tie && raised < 20 => {
-                    tie_pose.position.z += 0.005;
-                    raised += 1;
-                }
-                Err(e) => return Err(eng("seating")(e)),
-            }
-        };
-        world
-            .set_local_damping(spec.local_damping)
-            .map_err(eng("seating"))?;
-        let seat = |f: f64| {
-            let half = 0.5 * f;
-            [
-                dem::PointLoad {
-                    point: Vec3::new(-g.rail_seat, 0.0, tie_half.z),
-                    force: Vec3::new(0.0, 0.0, -half),
-                },
-                dem::PointLoad {
-                    point: Vec3::new(g.rail_seat, 0.0, tie_half.z),
-                    force: Vec3::new(0.0, 0.0, -half),
-                },
-            ]
-        };
-        world
-            .set_point_loads(tie, &seat(spec.seating_load))
-            .map_err(eng("seating"))?;
-        let (_, ke, ub) = settle_until(&mut world, n, spec, spec.max_settle_time, 0.05)
-            .map_err(eng("seating"))?;
-        say(
-            format!(
-                "seating under {:.0} N: tie bottom at z = {:.4} m, KE/particle {ke:.2e} J, unbalanced {ub:.3}",
-                spec.seating_load,
-                world.position(tie).z - tie_half.z
-            ),
-            &mut log,
-        );
-        // final settling under the tie's own weight with the dynamic contact law
-        world.set_point_loads(tie, &[]).map_err(eng("settling"))?;
-        world
-            .set_contact_table(ContactTable::uniform(1, spec.contact))
-            .map_err(eng("settling"))?;
-        let (settled, ke, ub) = settle_until(&mut world, n, spec, spec.max_settle_time, 0.05)
-            .map_err(eng("settling"))?;
-        say(
-            format!(
-                "settled = {settled}: KE/particle {ke:.2e} J (limit {:.0e}), unbalanced {ub:.4} (limit {}), tie bottom z = {:.4} m",
-                spec.kinetic_energy_per_particle,
-                spec.unbalanced_ratio,
-                world.position(tie).z - tie_half.z
-            ),
-            &mut log,
-        );
-        world.set_local_damping(0.0).map_err(eng("settling"))?;
-        // one undamped step so that the stored forces belong to the dynamic law
-        world.run(1).map_err(eng("settling"))?;
+        // seat the (level, guided) crosstie, settle under the seating load, then under its weight
+        let mut lines = Vec::new();
+        let (world, settled, ke, ub) = seat_tie(
+            spec,
+            config,
+            &shapes,
+            &particles,
+            &keep_q,
+            &walls,
+            tie_bottom,
+            &mut |l| lines.push(l),
+        )?;
+        for l in lines {
+            say(l, &mut log);
+        }
         let report = PrepReport {
             particles: n,
             generated,
@@ -873,6 +912,74 @@ impl Assembly {
         self.report.kinetic_energy_per_particle = ke;
         self.report.unbalanced_ratio = ub;
         let mut state = w.clone_state();
+        state.time = 0.0;
+        state.step = 0;
+        self.state = state;
+        Ok(())
+    }
+
+    /// Whether the crosstie is level and centred (x = y = 0, no rotation), to 1e-9.
+    pub fn tie_is_level(&self) -> Result<bool, AssemblyError> {
+        let w = self.world()?;
+        let t = self.tie();
+        let x = w.position(t);
+        let q = w.orientation(t);
+        let ez = q.rotate(Vec3::new(0.0, 0.0, 1.0));
+        let ex = q.rotate(Vec3::new(1.0, 0.0, 0.0));
+        Ok(x.x.abs() < 1e-9 && x.y.abs() < 1e-9 && ez.z > 1.0 - 1e-12 && ex.y.abs() < 1e-9)
+    }
+
+    /// Re-seats the crosstie level and centred (assemblies prepared before the tie was guided,
+    /// whose tie settled tilted): the particles keep their poses, the tie is placed level just
+    /// above the highest particle vertex in its footprint and seated like in the preparation
+    /// (step 5–6 of docs/fmu-dem.md). Contact histories are rebuilt.
+    pub fn level_tie(&mut self, mut progress: impl FnMut(&str)) -> Result<(), AssemblyError> {
+        let t0 = Instant::now();
+        let w = self.world()?;
+        let n = self.particles.len();
+        let poses = poses_of(&w, n);
+        let g = self.spec.geometry;
+        let top = self
+            .particles
+            .iter()
+            .zip(&poses)
+            .map(|(p, q)| footprint_top(&self.shapes, &g, p, q))
+            .fold(f64::NEG_INFINITY, f64::max);
+        let config = SimConfig {
+            time_step: self.time_step,
+            ..SimConfig::default()
+        };
+        let mut lines = vec![format!(
+            "levelling: tie was at ({:+.4}, {:+.4}, {:.4}) m; highest particle vertex in its footprint z = {top:.4} m",
+            w.position(n).x,
+            w.position(n).y,
+            w.position(n).z
+        )];
+        let (world, settled, ke, ub) = seat_tie(
+            &self.spec,
+            config,
+            &self.shapes,
+            &self.particles,
+            &poses,
+            &self.walls,
+            top,
+            &mut |l| lines.push(l),
+        )?;
+        lines.push(format!(
+            "levelled in {:.1} s wall",
+            t0.elapsed().as_secs_f64()
+        ));
+        for l in &lines {
+            progress(l);
+        }
+        self.report.log.extend(lines);
+        self.report.wall_time += t0.elapsed().as_secs_f64();
+        self.report.simulated_time += world.time();
+        self.report.steps += world.state().step;
+        self.report.settled = settled;
+        self.report.kinetic_energy_per_particle = ke;
+        self.report.unbalanced_ratio = ub;
+        let mut state = world.clone_state();
         state.time = 0.0;
         state.step = 0;
         self.state = state;

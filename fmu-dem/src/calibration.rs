@@ -19,6 +19,7 @@
 //! K_full ≈ K · (A_full/A) · (h/h_full) · (d/d_full).
 
 use crate::assembly::{Assembly, AssemblyError, Geometry};
+use crate::conditioning::{load_cycle, Cycle, CycleSpec};
 use crate::sim::{Sim, SimOptions};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
@@ -66,18 +67,30 @@ impl LoadPulse {
 }
 
 /// One calibration run.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CalibrationPoint {
     /// Normal contact stiffness (N/m).
     pub k_n: f64,
-    /// Peak rail-seat force (N).
+    /// Peak rail-seat force of the last pulse (N).
     pub peak_force: f64,
-    /// Peak downward rail-seat displacement (m, magnitude).
+    /// Peak downward rail-seat displacement of the last pulse from the rest level before it
+    /// (m, magnitude).
     pub peak_displacement: f64,
-    /// Support stiffness of this assembly per rail seat (N/m).
+    /// Support stiffness of this assembly per rail seat, last pulse: peak force / peak
+    /// displacement (N/m).
     pub stiffness: f64,
-    /// Full-model estimate (N/m), see the module documentation.
+    /// Full-model estimate of `stiffness` (N/m), see the module documentation.
     pub stiffness_full: f64,
+    /// Rise of the rail seats while re-equilibrating at this k_n (m, up positive).
+    pub reequilibration: f64,
+    /// Secant stiffness of each pulse (N/m), first to last.
+    pub pulse_stiffness: Vec<f64>,
+    /// Permanent displacement of each pulse (m, up positive), first to last.
+    pub pulse_permanent: Vec<f64>,
+    /// Engine time step of the run (s).
+    pub time_step: f64,
+    /// Wall time of the run (s).
+    pub wall_time: f64,
 }
 
 /// Calibration result.
@@ -91,12 +104,20 @@ pub struct Calibration {
     pub intercept: f64,
     /// Slope of the fit (−).
     pub slope: f64,
-    /// Coefficient of determination (−).
+    /// Coefficient of determination of the linear fit (−).
     pub r_squared: f64,
+    /// Power-law fit K_full = coefficient · (k_n / 1 MN/m)^exponent (N/m).
+    pub power_coefficient: f64,
+    /// Exponent of the power-law fit (−); 1 = proportional.
+    pub power_exponent: f64,
+    /// Coefficient of determination of the power-law fit in log–log (−).
+    pub power_r_squared: f64,
     /// Target support stiffness per rail seat (N/m).
     pub target: f64,
-    /// k_n for the target (N/m).
+    /// k_n for the target by the power-law fit (N/m).
     pub k_for_target: f64,
+    /// k_n for the target by the linear fit (N/m).
+    pub k_for_target_linear: f64,
 }
 
 /// Factor from this assembly's stiffness to the full-model estimate.
@@ -108,35 +129,68 @@ pub fn similarity_factor(a: &Assembly) -> f64 {
         * a.spec.size_scale
 }
 
-/// Settles a simulation under its weight at the new stiffness, then applies the pulse and
-/// returns (peak |F_seat|, peak downward displacement).
-pub fn run_pulse(sim: &mut Sim, pulse: &LoadPulse) -> Result<(f64, f64), AssemblyError> {
-    sim.resettle(0.03, 0.7)?;
-    let h = 5e-4;
-    let n = ((1.3 * pulse.duration) / h).ceil() as usize;
-    let (mut fmax, mut umax): (f64, f64) = (0.0, 0.0);
-    for k in 0..n {
-        let t = k as f64 * h;
-        let f = pulse.force(t + 0.5 * h);
-        sim.advance(h, f, 0.0)?;
-        fmax = fmax.max(f.abs());
-        umax = umax.max(-sim.tie_displacement());
-    }
-    Ok((fmax, umax))
+/// Settings of a calibration run at one k_n.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunSpec {
+    /// Shortest re-equilibration at the new k_n, with local damping, before the pulses (s).
+    pub min_reequilibration: f64,
+    /// Longest re-equilibration (s).
+    pub max_reequilibration: f64,
+    /// Pulses; the stiffness is taken from the last (conditioned at this k_n).
+    pub pulses: usize,
+    /// How each pulse cycle runs.
+    pub cycle: CycleSpec,
 }
 
-/// Runs the calibration for the stiffnesses `ks`.
+impl Default for RunSpec {
+    fn default() -> Self {
+        RunSpec {
+            min_reequilibration: 0.05,
+            max_reequilibration: 0.5,
+            pulses: 3,
+            cycle: CycleSpec::default(),
+        }
+    }
+}
+
+/// Re-equilibrates a simulation at its (new) stiffness under the tie's weight, then applies
+/// `spec.pulses` load cycles; returns (rise of the seats while re-equilibrating (m), cycles).
+pub fn run_pulses(
+    sim: &mut Sim,
+    pulse: &LoadPulse,
+    spec: &RunSpec,
+) -> Result<(f64, Vec<Cycle>), AssemblyError> {
+    let z0 = sim.seat_level();
+    sim.settle_to_rest(
+        spec.min_reequilibration,
+        spec.max_reequilibration,
+        spec.cycle.local_damping,
+    )?;
+    sim.rebase();
+    let rise = sim.seat_level() - z0;
+    let mut cycles = Vec::with_capacity(spec.pulses);
+    for _ in 0..spec.pulses.max(1) {
+        cycles.push(load_cycle(sim, pulse, &spec.cycle)?);
+    }
+    Ok((rise, cycles))
+}
+
+/// Runs the calibration for the stiffnesses `ks` (k_s = k_n/2, Δt ∝ 1/√k_n), each from the
+/// stored state of `a`: re-equilibration at the new k_n, `spec.pulses` pulses, stiffness of the
+/// last pulse.
 pub fn calibrate(
     a: &Arc<Assembly>,
     ks: &[f64],
     target: f64,
     pulse: &LoadPulse,
+    spec: &RunSpec,
     mut progress: impl FnMut(&str),
 ) -> Result<Calibration, AssemblyError> {
     let factor = similarity_factor(a);
     let mut points = Vec::new();
     let mut failed = Vec::new();
     for &k in ks {
+        let t0 = std::time::Instant::now();
         let mut sim = Sim::new(
             a.clone(),
             SimOptions {
@@ -144,8 +198,7 @@ pub fn calibrate(
                 ..SimOptions::default()
             },
         )?;
-        let t0 = std::time::Instant::now();
-        let (f, u) = match run_pulse(&mut sim, pulse) {
+        let (rise, cycles) = match run_pulses(&mut sim, pulse, spec) {
             Ok(x) => x,
             Err(e) => {
                 // a run the engine could not complete (see Sim::advance) is reported and left out
@@ -156,38 +209,67 @@ pub fn calibrate(
                 continue;
             }
         };
-        let stiffness = f / u;
+        let last = cycles.last().expect("at least one pulse");
+        let stiffness = last.stiffness();
         let p = CalibrationPoint {
             k_n: k,
-            peak_force: f,
-            peak_displacement: u,
+            peak_force: last.peak_force,
+            peak_displacement: last.peak_displacement,
             stiffness,
             stiffness_full: stiffness * factor,
+            reequilibration: rise,
+            pulse_stiffness: cycles.iter().map(Cycle::stiffness).collect(),
+            pulse_permanent: cycles.iter().map(|c| c.permanent).collect(),
+            time_step: sim.time_step(),
+            wall_time: t0.elapsed().as_secs_f64(),
         };
+        let ks: Vec<String> = p
+            .pulse_stiffness
+            .iter()
+            .map(|x| format!("{:.4e}", x))
+            .collect();
+        let us: Vec<String> = p
+            .pulse_permanent
+            .iter()
+            .map(|x| format!("{:+.4}", x * 1e3))
+            .collect();
         progress(&format!(
-            "k_n {k:.3e} N/m: peak {f:.1} N, {u:.4e} m, K {stiffness:.4e} N/m, full-model estimate {:.4e} N/m ({:.1} s wall)",
+            "k_n {k:.3e} N/m (Δt {:.3e} s): re-equilibration {:+.4} mm; pulses K [{}] N/m, permanent [{}] mm; last: peak {:.1} N, {:.4e} m, K {stiffness:.4e} N/m, full-model estimate {:.4e} N/m ({:.1} s wall)",
+            p.time_step,
+            rise * 1e3,
+            ks.join(", "),
+            us.join(", "),
+            p.peak_force,
+            p.peak_displacement,
             p.stiffness_full,
-            t0.elapsed().as_secs_f64()
+            p.wall_time
         ));
         points.push(p);
     }
-    let (intercept, slope, r_squared) = linear_fit(
-        &points.iter().map(|p| p.k_n).collect::<Vec<_>>(),
-        &points.iter().map(|p| p.stiffness_full).collect::<Vec<_>>(),
-    );
     if points.len() < 2 {
         return Err(AssemblyError::Invalid(format!(
             "calibration needs two completed runs; failed: {failed:?}"
         )));
     }
+    let x: Vec<f64> = points.iter().map(|p| p.k_n).collect();
+    let y: Vec<f64> = points.iter().map(|p| p.stiffness_full).collect();
+    let (intercept, slope, r_squared) = linear_fit(&x, &y);
+    let lx: Vec<f64> = x.iter().map(|v| (v / 1e6).ln()).collect();
+    let ly: Vec<f64> = y.iter().map(|v| v.ln()).collect();
+    let (la, power_exponent, power_r_squared) = linear_fit(&lx, &ly);
+    let power_coefficient = la.exp();
     Ok(Calibration {
         failed,
         points,
         intercept,
         slope,
         r_squared,
+        power_coefficient,
+        power_exponent,
+        power_r_squared,
         target,
-        k_for_target: (target - intercept) / slope,
+        k_for_target: 1e6 * (target / power_coefficient).powf(1.0 / power_exponent),
+        k_for_target_linear: (target - intercept) / slope,
     })
 }
 
@@ -209,21 +291,26 @@ pub fn linear_fit(x: &[f64], y: &[f64]) -> (f64, f64, f64) {
     (a, b, r2)
 }
 
-/// CSV of the runs.
+/// CSV of the runs (stiffness columns: last pulse).
 pub fn csv(c: &Calibration) -> String {
     let mut s = String::from(
-        "k_n_N_per_m,k_s_N_per_m,peak_force_N,peak_displacement_m,stiffness_N_per_m,stiffness_full_estimate_N_per_m\n",
+        "k_n_N_per_m,k_s_N_per_m,peak_force_N,peak_displacement_m,stiffness_N_per_m,stiffness_full_estimate_N_per_m,reequilibration_m,first_pulse_stiffness_N_per_m,last_pulse_permanent_m,time_step_s,wall_s\n",
     );
     for p in &c.points {
         let _ = writeln!(
             s,
-            "{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}",
+            "{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.1}",
             p.k_n,
             0.5 * p.k_n,
             p.peak_force,
             p.peak_displacement,
             p.stiffness,
-            p.stiffness_full
+            p.stiffness_full,
+            p.reequilibration,
+            p.pulse_stiffness.first().copied().unwrap_or(f64::NAN),
+            p.pulse_permanent.last().copied().unwrap_or(f64::NAN),
+            p.time_step,
+            p.wall_time
         );
     }
     s
@@ -285,11 +372,23 @@ pub fn svg(c: &Calibration) -> String {
     let _ = writeln!(s, "<line x1=\"{:.1}\" y1=\"{m}\" x2=\"{:.1}\" y2=\"{}\" stroke=\"gray\" stroke-dasharray=\"6 4\"/>", px(c.k_for_target), px(c.k_for_target), h - m);
     let _ = writeln!(
         s,
-        "<line x1=\"{:.1}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" stroke=\"steelblue\"/>",
+        "<line x1=\"{:.1}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" stroke=\"steelblue\" stroke-dasharray=\"3 3\"/>",
         px(0.0),
         py(c.intercept.max(0.0)),
         px(xmax),
-        py(c.intercept + c.slope * xmax)
+        py((c.intercept + c.slope * xmax).min(ymax))
+    );
+    let curve: Vec<String> = (1..=100)
+        .map(|i| {
+            let x = xmax * i as f64 / 100.0;
+            let y = (c.power_coefficient * (x / 1e6).powf(c.power_exponent)).min(ymax);
+            format!("{:.1},{:.1}", px(x), py(y))
+        })
+        .collect();
+    let _ = writeln!(
+        s,
+        "<polyline points=\"{}\" fill=\"none\" stroke=\"darkorange\"/>",
+        curve.join(" ")
     );
     for p in &c.points {
         let _ = writeln!(
@@ -301,14 +400,24 @@ pub fn svg(c: &Calibration) -> String {
     }
     let _ = writeln!(
         s,
-        "<text x=\"{}\" y=\"{}\">K = {:.3e} + {:.2} k_n (r² = {:.3}); target {:.0} MN/m at k_n = {:.2} MN/m</text>",
+        "<text x=\"{}\" y=\"{}\" fill=\"darkorange\">K = {:.3} MN/m · (k_n / 1 MN/m)^{:.3} (r² log = {:.3}); target {:.0} MN/m at k_n = {:.2} MN/m</text>",
         m + 10.0,
-        m - 20.0,
-        c.intercept,
-        c.slope,
-        c.r_squared,
+        m - 30.0,
+        c.power_coefficient / 1e6,
+        c.power_exponent,
+        c.power_r_squared,
         c.target / 1e6,
         c.k_for_target / 1e6
+    );
+    let _ = writeln!(
+        s,
+        "<text x=\"{}\" y=\"{}\" fill=\"steelblue\">linear: K = {:.3} MN/m + {:.2} k_n (r² = {:.3}); target at k_n = {:.2} MN/m</text>",
+        m + 10.0,
+        m - 14.0,
+        c.intercept / 1e6,
+        c.slope,
+        c.r_squared,
+        c.k_for_target_linear / 1e6
     );
     s.push_str("</svg>\n");
     s

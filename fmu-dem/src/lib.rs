@@ -6,11 +6,13 @@
 //! Physics (no FMI): [`gradation`] (AREMA No. 24 sizes), [`shapes`] (polyhedra and their
 //! angularity index), [`assembly`] (box, preparation, checks, file), [`sim`] (loads in, crosstie
 //! motion out, rollback), [`probes`] (particle accelerations, contact fabric, VTK),
-//! [`calibration`] (support stiffness vs contact stiffness). FMI glue: [`unit`].
+//! [`conditioning`] (load cycles before use), [`calibration`] (support stiffness vs contact
+//! stiffness). FMI glue: [`unit`].
 //! The DEM engine itself is the `dem` crate.
 
 pub mod assembly;
 pub mod calibration;
+pub mod conditioning;
 pub mod gradation;
 pub mod probes;
 pub mod shapes;

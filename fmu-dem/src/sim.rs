@@ -405,6 +405,69 @@ impl Sim {
         self.seat_height() - self.seat_z0
     }
 
+    /// Height of the rail seats above the base (m; mean of both seats), independent of the
+    /// reference state (for settlements across [`Sim::resettle`]).
+    pub fn seat_level(&self) -> f64 {
+        self.seat_height()
+    }
+
+    /// Steps with Cundall local damping `alpha` and no rail-seat load until the assembly is at
+    /// rest (kinetic energy per particle and unbalanced-force ratio below the preparation's
+    /// thresholds, `assembly::PrepSpec`) and at least `min_time` s have passed, or `max_time` s
+    /// have passed; then one undamped step. References are kept. Returns (at rest, KE per
+    /// particle (J), unbalanced ratio (−)).
+    pub fn settle_to_rest(
+        &mut self,
+        min_time: f64,
+        max_time: f64,
+        alpha: f64,
+    ) -> Result<(bool, f64, f64), AssemblyError> {
+        let e = |source| AssemblyError::Engine {
+            phase: "settle to rest",
+            source,
+        };
+        self.set_seat_force(0.0)?;
+        self.clock.applied = 0.0;
+        let dt = self.time_step;
+        let n = self.assembly.particles.len();
+        let (ke_limit, ub_limit) = (
+            self.assembly.spec.kinetic_energy_per_particle,
+            self.assembly.spec.unbalanced_ratio,
+        );
+        let w = self.world()?;
+        w.set_time_step(dt).map_err(e)?;
+        w.set_local_damping(alpha).map_err(e)?;
+        let t0 = w.time();
+        let chunk = ((0.005 / dt).ceil() as u64).max(1);
+        let result = loop {
+            crate::assembly::run_robust(w, chunk).map_err(e)?;
+            let (ke, ub) = crate::assembly::equilibrium_measures(w, n);
+            let ok = ke <= ke_limit && ub <= ub_limit;
+            let t = w.time() - t0;
+            if (ok && t >= min_time) || t >= max_time {
+                break (ok, ke, ub);
+            }
+        };
+        w.set_local_damping(0.0).map_err(e)?;
+        w.run(1).map_err(e)?;
+        Ok(result)
+    }
+
+    /// Takes the current configuration as the new reference state (u_tie = 0, F_ballast = 0).
+    pub fn rebase(&mut self) {
+        self.seat_z0 = self.seat_height();
+        self.reaction0 = self.reaction();
+    }
+
+    /// The current engine state with time and step count set to zero, to be stored as an
+    /// assembly's settled state (`Assembly::state`).
+    pub fn state_as_settled(&self) -> State {
+        let mut s = self.current_state();
+        s.time = 0.0;
+        s.step = 0;
+        s
+    }
+
     /// Rail-seat velocity (m/s, up positive; mean of both seats).
     pub fn tie_velocity(&self) -> f64 {
         let w = self.world_ref();

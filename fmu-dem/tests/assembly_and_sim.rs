@@ -1,7 +1,9 @@
 //! Whole-unit checks on the shipped small assembly (`resources/default.bin`, rebuilt with
-//! `cargo run --release -p fmu-dem --bin ballast -- prepare --preset small --out fmu-dem/resources/default.bin`).
+//! `ballast prepare --preset small`, `ballast settle` and `ballast condition`: docs/fmu-dem.md).
 
 use dem_unit::assembly::Assembly;
+use dem_unit::calibration::LoadPulse;
+use dem_unit::conditioning::{load_cycle, CycleSpec};
 use dem_unit::gradation::Gradation;
 use dem_unit::sim::{Sim, SimOptions};
 use std::path::Path;
@@ -202,4 +204,41 @@ fn probes_write_fabric_histogram_and_vtk_at_requested_times() {
     assert!(v.starts_with("# vtk DataFile Version 3.0"));
     assert!(v.contains("POLYGONS") && v.contains("SCALARS body int 1"));
     let _ = std::fs::remove_dir_all(dir);
+}
+
+/// The shipped assembly is traffic-conditioned (docs/fmu-dem.md, "Conditioning"): one further
+/// ACELA pulse at the preset amplitude leaves a permanent settlement that is small compared with
+/// the pulse's elastic (recovered) displacement. Bound: 10 %. The passage has 8 power-car axles at
+/// this load (and 24 coach axles at 16/22.7 of it); at ≤ 10 % each, the power-car axles together
+/// settle the tie by less than one elastic displacement, so the tie stays on the ballast instead
+/// of hanging from the rail as the unconditioned box did (its first pulse: permanent 2.3 × elastic).
+#[test]
+fn conditioned_assembly_settles_little_under_a_further_pulse() {
+    let a = assembly();
+    assert!(
+        a.report.log.iter().any(|l| l.starts_with("conditioned:")),
+        "the shipped assembly is not conditioned: {:#?}",
+        a.report.log
+    );
+    let mut s = Sim::new(a.clone(), SimOptions::default()).unwrap();
+    let pulse = LoadPulse::acela(&a.spec.geometry);
+    let c = load_cycle(&mut s, &pulse, &CycleSpec::default()).unwrap();
+    println!(
+        "peak {:.1} N: peak displacement {:.4} mm, permanent {:+.4} mm, elastic {:.4} mm ({:.2} %), K {:.4e} N/m",
+        c.peak_force,
+        c.peak_displacement * 1e3,
+        c.permanent * 1e3,
+        c.elastic() * 1e3,
+        -100.0 * c.permanent / c.elastic(),
+        c.stiffness()
+    );
+    assert!(c.at_rest, "no rest after the pulse");
+    assert!((c.peak_force / pulse.amplitude - 1.0).abs() < 1e-9);
+    assert!(c.elastic() > 0.0, "no elastic rebound: {c:?}");
+    assert!(
+        -c.permanent < 0.10 * c.elastic(),
+        "permanent {:.4e} m vs elastic {:.4e} m",
+        c.permanent,
+        c.elastic()
+    );
 }

@@ -11,6 +11,7 @@ use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 use dem_unit::assembly::{Assembly, PrepSpec};
 use dem_unit::calibration::{self, LoadPulse};
+use dem_unit::conditioning;
 use dem_unit::sim::{Sim, SimOptions};
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -59,6 +60,31 @@ enum Command {
     },
     /// Prints the checks of an assembly.
     Check { assembly: PathBuf },
+    /// Traffic conditioning: N rail-seat half-sine load cycles (ACELA, × factor), each followed by
+    /// rest; prints the permanent settlement per cycle; writes the conditioned assembly.
+    Condition {
+        assembly: PathBuf,
+        /// Number of load cycles.
+        #[arg(long, default_value_t = 20)]
+        cycles: usize,
+        /// Amplitude of the rail-seat half-sine (N per seat); default: the preset's ACELA value
+        /// × --factor.
+        #[arg(long)]
+        amplitude: Option<f64>,
+        /// Factor on the preset's ACELA amplitude (ignored with --amplitude).
+        #[arg(long, default_value_t = 1.25)]
+        factor: f64,
+        /// Re-equilibrate at this normal contact stiffness first (N/m; k_s = k_n/2); it becomes
+        /// the assembly's.
+        #[arg(long)]
+        kn: Option<f64>,
+        /// Output file (default: in place).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// CSV of the cycles.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+    },
     /// Half-sine loading for several k_n; fits support stiffness vs k_n; picks k_n for a target.
     Calibrate {
         #[arg(long)]
@@ -72,6 +98,9 @@ enum Command {
         /// Amplitude of the rail-seat half-sine (N); default: the preset's ACELA value.
         #[arg(long)]
         amplitude: Option<f64>,
+        /// Pulses per k_n after re-equilibration; the stiffness is the last pulse's.
+        #[arg(long, default_value_t = 3)]
+        pulses: usize,
         #[arg(long, default_value = "target/ballast/calibration")]
         out_dir: PathBuf,
     },
@@ -142,11 +171,66 @@ fn main() -> Result<()> {
             println!("{:#?}", a.report);
             println!("{:#?}", a.checks()?);
         }
+        Command::Condition {
+            assembly,
+            cycles,
+            amplitude,
+            factor,
+            kn,
+            out,
+            csv,
+        } => {
+            let a = Assembly::read(&assembly)?;
+            let mut pulse = LoadPulse::acela(&a.spec.geometry);
+            pulse.amplitude = amplitude.unwrap_or(factor * pulse.amplitude);
+            eprintln!(
+                "{} particles, Δt {:.3e} s; {cycles} cycles of {pulse:?}",
+                a.particles.len(),
+                a.time_step
+            );
+            let t = Instant::now();
+            let spec = conditioning::CycleSpec::default();
+            let (b, done) = conditioning::condition(&a, &pulse, cycles, &spec, kn, |s| {
+                eprintln!("[{:8.1} s] {s}", t.elapsed().as_secs_f64())
+            })?;
+            let out = out.unwrap_or(assembly);
+            b.write(&out)?;
+            let mut text = String::from(
+                "cycle,peak_force_N,peak_displacement_m,permanent_displacement_m,elastic_displacement_m,secant_stiffness_N_per_m,at_rest,wall_s\n",
+            );
+            for (k, c) in done.iter().enumerate() {
+                text.push_str(&format!(
+                    "{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{:.2}\n",
+                    k + 1,
+                    c.peak_force,
+                    c.peak_displacement,
+                    c.permanent,
+                    c.elastic(),
+                    c.stiffness(),
+                    c.at_rest,
+                    c.wall_time
+                ));
+            }
+            print!("{text}");
+            if let Some(p) = csv {
+                if let Some(d) = p.parent() {
+                    std::fs::create_dir_all(d)?;
+                }
+                std::fs::write(&p, &text).with_context(|| format!("writing {}", p.display()))?;
+            }
+            println!(
+                "{}\nwrote {} ({:.1} s wall)",
+                b.report.log.last().map_or("", |s| s.as_str()),
+                out.display(),
+                t.elapsed().as_secs_f64()
+            );
+        }
         Command::Calibrate {
             assembly,
             kn,
             target,
             amplitude,
+            pulses,
             out_dir,
         } => {
             let a = Arc::new(Assembly::read(&assembly)?);
@@ -163,7 +247,14 @@ fn main() -> Result<()> {
                 pulse.amplitude = f;
             }
             eprintln!("{pulse:?}");
-            let r = calibration::calibrate(&a, &ks, target, &pulse, |s| eprintln!("{s}"))?;
+            let spec = calibration::RunSpec {
+                pulses,
+                ..calibration::RunSpec::default()
+            };
+            let t = Instant::now();
+            let r = calibration::calibrate(&a, &ks, target, &pulse, &spec, |s| {
+                eprintln!("[{:8.1} s] {s}", t.elapsed().as_secs_f64())
+            })?;
             std::fs::create_dir_all(&out_dir)?;
             let csv = out_dir.join("calibration.csv");
             std::fs::write(&csv, calibration::csv(&r))?;
@@ -171,14 +262,20 @@ fn main() -> Result<()> {
             std::fs::write(&svg, calibration::svg(&r))?;
             println!("{}", calibration::csv(&r));
             println!(
-                "fit K = {:.4e} + {:.4} k_n (r² {:.4}); k_n for {:.3e} N/m: {:.4e} N/m; wrote {} and {}",
+                "power fit K = {:.4e} N/m · (k_n/1 MN/m)^{:.4} (r² log {:.4}); linear fit K = {:.4e} + {:.4} k_n (r² {:.4}); k_n for {:.3e} N/m: {:.4e} N/m (power), {:.4e} N/m (linear); similarity factor {:.4}; wrote {} and {} ({:.1} s wall)",
+                r.power_coefficient,
+                r.power_exponent,
+                r.power_r_squared,
                 r.intercept,
                 r.slope,
                 r.r_squared,
                 target,
                 r.k_for_target,
+                r.k_for_target_linear,
+                calibration::similarity_factor(&a),
                 csv.display(),
-                svg.display()
+                svg.display(),
+                t.elapsed().as_secs_f64()
             );
         }
         Command::Bench { assembly, duration } => bench(&assembly, duration)?,

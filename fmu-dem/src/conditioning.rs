@@ -1,0 +1,194 @@
+//! Traffic conditioning of an assembly: ballast under a crosstie in service has been compacted by
+//! many axle passages, a freshly deposited box has not (its first heavy axle leaves a permanent
+//! settlement of millimetres, after which the tie hangs from the rail). Conditioning applies `N`
+//! cycles of the rail-seat load pattern of the passage — a half-sine per rail seat
+//! ([`LoadPulse`], the ACELA power-car axle, optionally scaled up) followed by unloaded rest — and
+//! stores the state after the last cycle as the assembly's settled state.
+//!
+//! One cycle ([`load_cycle`]): the pulse with first-order hold over steps of
+//! [`CycleSpec::step`]; `gap` s free (undamped, no load; the tie rebounds and rings down with the
+//! contact damping); then Cundall local damping until the assembly is at rest by the
+//! preparation's thresholds. The permanent displacement of the cycle is the change of the rail-seat
+//! level between the rest states before and after it (m, up positive; a settlement is negative).
+
+use crate::assembly::{Assembly, AssemblyError};
+use crate::calibration::LoadPulse;
+use crate::sim::{Sim, SimOptions};
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+use std::time::Instant;
+
+/// How a load cycle is run.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CycleSpec {
+    /// Step of the first-order hold of the rail-seat force (s): 0.5 ms, ≈ 1/170 of the pulse.
+    pub step: f64,
+    /// Free, undamped rest after the pulse (s).
+    pub gap: f64,
+    /// Shortest damped rest after the gap (s).
+    pub min_rest: f64,
+    /// Longest damped rest (s); the cycle reports whether rest was reached.
+    pub max_rest: f64,
+    /// Cundall local damping of the rest (−).
+    pub local_damping: f64,
+}
+
+impl Default for CycleSpec {
+    fn default() -> Self {
+        CycleSpec {
+            step: 5e-4,
+            gap: 0.02,
+            min_rest: 0.02,
+            max_rest: 0.3,
+            local_damping: 0.7,
+        }
+    }
+}
+
+/// What one load cycle did.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Cycle {
+    /// Largest |F_seat| of the pulse (N per rail seat).
+    pub peak_force: f64,
+    /// Largest downward rail-seat displacement during the pulse and the gap, from the rest level
+    /// before the cycle (m, magnitude).
+    pub peak_displacement: f64,
+    /// Rail-seat level after the cycle's rest minus the level before it (m, up positive).
+    pub permanent: f64,
+    /// Whether the rest thresholds were met before `max_rest`.
+    pub at_rest: bool,
+    /// Wall time of the cycle (s).
+    pub wall_time: f64,
+}
+
+impl Cycle {
+    /// Secant support stiffness per rail seat of the cycle, peak force / peak displacement (N/m).
+    pub fn stiffness(&self) -> f64 {
+        self.peak_force / self.peak_displacement
+    }
+
+    /// Recovered (elastic) part of the peak displacement, peak + permanent (m).
+    pub fn elastic(&self) -> f64 {
+        self.peak_displacement + self.permanent
+    }
+}
+
+/// Runs one load cycle on `sim` (see the module documentation); the rest state at its end is
+/// taken as the simulation's new reference.
+pub fn load_cycle(
+    sim: &mut Sim,
+    pulse: &LoadPulse,
+    spec: &CycleSpec,
+) -> Result<Cycle, AssemblyError> {
+    let t0 = Instant::now();
+    let z0 = sim.seat_level();
+    let h = spec.step;
+    let n = (pulse.duration / h).ceil() as usize;
+    let (mut fmax, mut umax): (f64, f64) = (0.0, 0.0);
+    for k in 0..n {
+        let t = k as f64 * h;
+        let f0 = pulse.force(t);
+        let f1 = pulse.force((t + h).min(pulse.duration));
+        sim.advance(h, f0, (f1 - f0) / h)?;
+        fmax = fmax.max(f0.abs()).max(f1.abs());
+        umax = umax.max(z0 - sim.seat_level());
+    }
+    let m = (spec.gap / h).ceil() as usize;
+    for _ in 0..m {
+        sim.advance(h, 0.0, 0.0)?;
+        umax = umax.max(z0 - sim.seat_level());
+    }
+    let (at_rest, _, _) = sim.settle_to_rest(spec.min_rest, spec.max_rest, spec.local_damping)?;
+    sim.rebase();
+    Ok(Cycle {
+        peak_force: fmax,
+        peak_displacement: umax,
+        permanent: sim.seat_level() - z0,
+        at_rest,
+        wall_time: t0.elapsed().as_secs_f64(),
+    })
+}
+
+/// Conditions `assembly` with `cycles` load cycles of `pulse` and returns the conditioned
+/// assembly, its state the rest state after the last cycle, and the cycles. With
+/// `normal_stiffness` (N/m; k_s = k_n/2, Δt ∝ 1/√k_n as in [`Sim::new`]) the assembly is first
+/// re-equilibrated at that contact law, which becomes the assembly's. `progress` receives one
+/// line per cycle.
+pub fn condition(
+    assembly: &Assembly,
+    pulse: &LoadPulse,
+    cycles: usize,
+    spec: &CycleSpec,
+    normal_stiffness: Option<f64>,
+    mut progress: impl FnMut(&str),
+) -> Result<(Assembly, Vec<Cycle>), AssemblyError> {
+    if !(pulse.amplitude.is_finite() && pulse.amplitude > 0.0) {
+        return Err(AssemblyError::Invalid(format!(
+            "conditioning amplitude {} N must be > 0",
+            pulse.amplitude
+        )));
+    }
+    let t0 = Instant::now();
+    let mut out = assembly.clone();
+    let a = Arc::new(out.clone());
+    let mut sim = Sim::new(
+        a,
+        SimOptions {
+            normal_stiffness,
+            ..SimOptions::default()
+        },
+    )?;
+    if let Some(k) = normal_stiffness {
+        let z0 = sim.seat_level();
+        let (rest, ke, ub) = sim.settle_to_rest(0.05, 0.5, spec.local_damping)?;
+        sim.rebase();
+        out.spec.contact.normal_stiffness = k;
+        out.spec.contact.shear_stiffness = 0.5 * k;
+        out.time_step = sim.time_step();
+        let line = format!(
+            "re-equilibrated at k_n = {k:.4e} N/m (k_s = k_n/2, Δt {:.4e} s): seats {:+.4} mm, at rest {rest}, KE/particle {ke:.2e} J, unbalanced {ub:.4}",
+            out.time_step,
+            (sim.seat_level() - z0) * 1e3
+        );
+        progress(&line);
+        out.report.log.push(line);
+    }
+    let mut done = Vec::with_capacity(cycles);
+    let mut total = 0.0;
+    for k in 1..=cycles {
+        let c = load_cycle(&mut sim, pulse, spec)?;
+        total += c.permanent;
+        progress(&format!(
+            "cycle {k}: peak {:.1} N, peak displacement {:.4} mm, permanent {:+.4} mm (total {:+.4} mm), elastic {:.4} mm, K {:.4e} N/m, at rest {}, {:.1} s wall",
+            c.peak_force,
+            c.peak_displacement * 1e3,
+            c.permanent * 1e3,
+            total * 1e3,
+            c.elastic() * 1e3,
+            c.stiffness(),
+            c.at_rest,
+            c.wall_time
+        ));
+        done.push(c);
+    }
+    out.state = sim.state_as_settled();
+    let wall = t0.elapsed().as_secs_f64();
+    let per_cycle: Vec<String> = done
+        .iter()
+        .map(|c| format!("{:+.4}", c.permanent * 1e3))
+        .collect();
+    out.report.log.push(format!(
+        "conditioned: {cycles} cycles of a {:.1} N × {:.4} s rail-seat half-sine, permanent displacement per cycle (mm) [{}], total {:+.4} mm, {wall:.1} s wall",
+        pulse.amplitude,
+        pulse.duration,
+        per_cycle.join(", "),
+        total * 1e3
+    ));
+    out.report.wall_time += wall;
+    out.report.simulated_time += sim.time();
+    out.report.steps += sim.engine()?.state().step;
+    if let Some(last) = done.last() {
+        out.report.settled = last.at_rest;
+    }
+    Ok((out, done))
+}
