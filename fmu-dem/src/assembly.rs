@@ -355,13 +355,6 @@ fn box_walls(g: &Geometry) -> Vec<Wall> {
     ]
 }
 
-/// The crosstie is guided by the rails: its fastenings hold it along x (gauge) and y
-/// (longitudinal creep resistance) and against rotation (the two rails clamped on its top; the
-/// single-rail track model loads both seats alike). Only vertical translation is free.
-pub const TIE_LOCKED_TRANSLATION: [bool; 3] = [true, true, false];
-/// See [`TIE_LOCKED_TRANSLATION`]: all three rotations of the crosstie are locked.
-pub const TIE_LOCKED_ROTATION: [bool; 3] = [true, true, true];
-
 /// Highest vertex (z, m) of particle `p` at pose `q` inside the crosstie's footprint
 /// (|x| < L/2 + 2 mm, |y| < W/2 + 2 mm, tie centred at x = y = 0); −∞ when none.
 fn footprint_top(shapes: &[LibraryShape], g: &Geometry, p: &Particle, q: &Pose) -> f64 {
@@ -376,7 +369,7 @@ fn footprint_top(shapes: &[LibraryShape], g: &Geometry, p: &Particle, q: &Pose) 
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// Seats a level, guided crosstie with its bottom at `tie_bottom` + 2 mm (raised in 5 mm steps
+/// Seats the crosstie (level, centred) with its bottom at `tie_bottom` + 2 mm (raised in 5 mm steps
 /// while a particle still cuts into it) on the particles at `poses`, settles it under the seating
 /// load with full friction and preparation damping, removes the load and settles under the tie's
 /// weight with the dynamic contact law, then takes one undamped step. Returns the world and
@@ -450,7 +443,7 @@ fn seat_tie(
     let (_, ke, ub) =
         settle_until(&mut world, n, spec, spec.max_settle_time, 0.05).map_err(eng("seating"))?;
     say(format!(
-        "seating under {:.0} N (level tie, raised {raised} × 5 mm): tie bottom at z = {:.4} m, KE/particle {ke:.2e} J, unbalanced {ub:.3}",
+        "seating under {:.0} N (raised {raised} × 5 mm): tie bottom at z = {:.4} m, KE/particle {ke:.2e} J, unbalanced {ub:.3}",
         spec.seating_load,
         world.position(tie).z - tie_half.z
     ));
@@ -515,13 +508,12 @@ fn build_world(
         let ts = tie_shape(geometry)?;
         let rho = geometry.tie_mass / ts.volume;
         let id = w.add_shape(Shape::Polyhedron(Box::new(ts)));
-        let mut spec = BodySpec::new(id, t.position)
-            .density(rho)
-            .orientation(t.orientation)
-            .velocity(t.velocity);
-        spec.locked_translation = TIE_LOCKED_TRANSLATION;
-        spec.locked_rotation = TIE_LOCKED_ROTATION;
-        w.add_body(spec)?;
+        w.add_body(
+            BodySpec::new(id, t.position)
+                .density(rho)
+                .orientation(t.orientation)
+                .velocity(t.velocity),
+        )?;
     }
     Ok(w)
 }
@@ -845,7 +837,7 @@ impl Assembly {
             format!("shoulder shaping and tie pocket: {n} of {generated} particles kept"),
             &mut log,
         );
-        // seat the (level, guided) crosstie, settle under the seating load, then under its weight
+        // seat the crosstie, settle under the seating load, then under its weight
         let mut lines = Vec::new();
         let (world, settled, ke, ub) = seat_tie(
             spec,
@@ -912,74 +904,6 @@ impl Assembly {
         self.report.kinetic_energy_per_particle = ke;
         self.report.unbalanced_ratio = ub;
         let mut state = w.clone_state();
-        state.time = 0.0;
-        state.step = 0;
-        self.state = state;
-        Ok(())
-    }
-
-    /// Whether the crosstie is level and centred (x = y = 0, no rotation), to 1e-9.
-    pub fn tie_is_level(&self) -> Result<bool, AssemblyError> {
-        let w = self.world()?;
-        let t = self.tie();
-        let x = w.position(t);
-        let q = w.orientation(t);
-        let ez = q.rotate(Vec3::new(0.0, 0.0, 1.0));
-        let ex = q.rotate(Vec3::new(1.0, 0.0, 0.0));
-        Ok(x.x.abs() < 1e-9 && x.y.abs() < 1e-9 && ez.z > 1.0 - 1e-12 && ex.y.abs() < 1e-9)
-    }
-
-    /// Re-seats the crosstie level and centred (assemblies prepared before the tie was guided,
-    /// whose tie settled tilted): the particles keep their poses, the tie is placed level just
-    /// above the highest particle vertex in its footprint and seated like in the preparation
-    /// (step 5–6 of docs/fmu-dem.md). Contact histories are rebuilt.
-    pub fn level_tie(&mut self, mut progress: impl FnMut(&str)) -> Result<(), AssemblyError> {
-        let t0 = Instant::now();
-        let w = self.world()?;
-        let n = self.particles.len();
-        let poses = poses_of(&w, n);
-        let g = self.spec.geometry;
-        let top = self
-            .particles
-            .iter()
-            .zip(&poses)
-            .map(|(p, q)| footprint_top(&self.shapes, &g, p, q))
-            .fold(f64::NEG_INFINITY, f64::max);
-        let config = SimConfig {
-            time_step: self.time_step,
-            ..SimConfig::default()
-        };
-        let mut lines = vec![format!(
-            "levelling: tie was at ({:+.4}, {:+.4}, {:.4}) m; highest particle vertex in its footprint z = {top:.4} m",
-            w.position(n).x,
-            w.position(n).y,
-            w.position(n).z
-        )];
-        let (world, settled, ke, ub) = seat_tie(
-            &self.spec,
-            config,
-            &self.shapes,
-            &self.particles,
-            &poses,
-            &self.walls,
-            top,
-            &mut |l| lines.push(l),
-        )?;
-        lines.push(format!(
-            "levelled in {:.1} s wall",
-            t0.elapsed().as_secs_f64()
-        ));
-        for l in &lines {
-            progress(l);
-        }
-        self.report.log.extend(lines);
-        self.report.wall_time += t0.elapsed().as_secs_f64();
-        self.report.simulated_time += world.time();
-        self.report.steps += world.state().step;
-        self.report.settled = settled;
-        self.report.kinetic_energy_per_particle = ke;
-        self.report.unbalanced_ratio = ub;
-        let mut state = world.clone_state();
         state.time = 0.0;
         state.step = 0;
         self.state = state;
