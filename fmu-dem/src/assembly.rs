@@ -355,6 +355,117 @@ fn box_walls(g: &Geometry) -> Vec<Wall> {
     ]
 }
 
+/// Highest vertex (z, m) of particle `p` at pose `q` inside the crosstie's footprint
+/// (|x| < L/2 + 2 mm, |y| < W/2 + 2 mm, tie centred at x = y = 0); −∞ when none.
+fn footprint_top(shapes: &[LibraryShape], g: &Geometry, p: &Particle, q: &Pose) -> f64 {
+    let poly = &shapes[p.shape as usize].polyhedron;
+    let rot = q.orientation.mul(poly.input_rotation);
+    let pad = 0.002;
+    poly.vertices
+        .iter()
+        .map(|v| q.position + rot.rotate(*v * p.size))
+        .filter(|w| w.x.abs() < 0.5 * g.tie_length + pad && w.y.abs() < 0.5 * g.tie_width + pad)
+        .map(|w| w.z)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// Seats the crosstie (level, centred) with its bottom at `tie_bottom` + 2 mm (raised in 5 mm steps
+/// while a particle still cuts into it) on the particles at `poses`, settles it under the seating
+/// load with full friction and preparation damping, removes the load and settles under the tie's
+/// weight with the dynamic contact law, then takes one undamped step. Returns the world and
+/// (settled, KE per particle, unbalanced ratio).
+#[allow(clippy::too_many_arguments)]
+fn seat_tie(
+    spec: &PrepSpec,
+    config: SimConfig,
+    shapes: &[LibraryShape],
+    particles: &[Particle],
+    poses: &[Pose],
+    walls: &[Wall],
+    tie_bottom: f64,
+    say: &mut dyn FnMut(String),
+) -> Result<(World, bool, f64, f64), AssemblyError> {
+    let g = spec.geometry;
+    let tie_half = Vec3::new(0.5 * g.tie_length, 0.5 * g.tie_width, 0.5 * g.tie_height);
+    let n = particles.len();
+    let mut tie_pose = Pose {
+        position: Vec3::new(0.0, 0.0, tie_bottom + tie_half.z + 0.002),
+        orientation: dem::Quat::IDENTITY,
+        velocity: Vec3::ZERO,
+    };
+    let seat_contact = ContactParams {
+        damping_ratio: spec.preparation_damping,
+        ..spec.contact
+    };
+    let tie = n;
+    let mut raised = 0;
+    let mut world = loop {
+        let mut w = build_world(
+            config,
+            seat_contact,
+            shapes,
+            particles,
+            poses,
+            spec.density,
+            &g,
+            walls,
+            Some(tie_pose),
+        )
+        .map_err(eng("seating"))?;
+        match w.initialize() {
+            Ok(()) => break w,
+            Err(DemError::InitialOverlap { body_b, .. }) if body_b == tie && raised < 20 => {
+                tie_pose.position.z += 0.005;
+                raised += 1;
+            }
+            Err(e) => return Err(eng("seating")(e)),
+        }
+    };
+    world
+        .set_local_damping(spec.local_damping)
+        .map_err(eng("seating"))?;
+    let seat = |f: f64| {
+        let half = 0.5 * f;
+        [
+            dem::PointLoad {
+                point: Vec3::new(-g.rail_seat, 0.0, tie_half.z),
+                force: Vec3::new(0.0, 0.0, -half),
+            },
+            dem::PointLoad {
+                point: Vec3::new(g.rail_seat, 0.0, tie_half.z),
+                force: Vec3::new(0.0, 0.0, -half),
+            },
+        ]
+    };
+    world
+        .set_point_loads(tie, &seat(spec.seating_load))
+        .map_err(eng("seating"))?;
+    let (_, ke, ub) =
+        settle_until(&mut world, n, spec, spec.max_settle_time, 0.05).map_err(eng("seating"))?;
+    say(format!(
+        "seating under {:.0} N (raised {raised} × 5 mm): tie bottom at z = {:.4} m, KE/particle {ke:.2e} J, unbalanced {ub:.3}",
+        spec.seating_load,
+        world.position(tie).z - tie_half.z
+    ));
+    // final settling under the tie's own weight with the dynamic contact law
+    world.set_point_loads(tie, &[]).map_err(eng("settling"))?;
+    world
+        .set_contact_table(ContactTable::uniform(1, spec.contact))
+        .map_err(eng("settling"))?;
+    let (settled, ke, ub) =
+        settle_until(&mut world, n, spec, spec.max_settle_time, 0.05).map_err(eng("settling"))?;
+    say(format!(
+        "settled = {settled}: KE/particle {ke:.2e} J (limit {:.0e}), unbalanced {ub:.4} (limit {}), tie bottom z = {:.4} m",
+        spec.kinetic_energy_per_particle,
+        spec.unbalanced_ratio,
+        world.position(tie).z - tie_half.z
+    ));
+    world.set_local_damping(0.0).map_err(eng("settling"))?;
+    // one undamped step so that the stored forces belong to the dynamic law
+    world.run(1).map_err(eng("settling"))?;
+    Ok((world, settled, ke, ub))
+}
+
 /// Pose and velocity of one body for rebuilding a world.
 #[derive(Clone, Copy)]
 struct Pose {
@@ -706,25 +817,13 @@ impl Assembly {
         );
         // shoulder shaping and the tie pocket: keep particles below the target surface and
         // particles with no vertex inside the tie's footprint above its design bottom
-        let tie_half = Vec3::new(0.5 * g.tie_length, 0.5 * g.tie_width, 0.5 * g.tie_height);
         let poses = poses_of(&world, placed);
-        let footprint_top = |p: &Particle, q: &Pose| -> f64 {
-            let poly = &shapes[p.shape as usize].polyhedron;
-            let rot = q.orientation.mul(poly.input_rotation);
-            let pad = 0.002;
-            poly.vertices
-                .iter()
-                .map(|v| q.position + rot.rotate(*v * p.size))
-                .filter(|w| w.x.abs() < tie_half.x + pad && w.y.abs() < tie_half.y + pad)
-                .map(|w| w.z)
-                .fold(f64::NEG_INFINITY, f64::max)
-        };
         let mut keep_p = Vec::new();
         let mut keep_q = Vec::new();
         let mut tie_bottom = g.depth_below_tie;
         for (p, q) in particles.iter().zip(&poses) {
             let x = q.position;
-            let top = footprint_top(p, q);
+            let top = footprint_top(&shapes, &g, p, q);
             if x.z <= g.surface(x.x) && top <= g.depth_below_tie {
                 keep_p.push(*p);
                 keep_q.push(*q);
@@ -738,89 +837,21 @@ impl Assembly {
             format!("shoulder shaping and tie pocket: {n} of {generated} particles kept"),
             &mut log,
         );
-        // seat the crosstie: dynamic, seating load, full friction; raised in 5 mm steps if an
-        // edge of a particle still cuts into it
-        let mut tie_pose = Pose {
-            position: Vec3::new(0.0, 0.0, tie_bottom + tie_half.z + 0.002),
-            orientation: dem::Quat::IDENTITY,
-            velocity: Vec3::ZERO,
-        };
-        let seat_contact = ContactParams {
-            damping_ratio: spec.preparation_damping,
-            ..spec.contact
-        };
-        let tie = n;
-        let mut raised = 0;
-        world = loop {
-            let mut w = build_world(
-                config,
-                seat_contact,
-                &shapes,
-                &particles,
-                &keep_q,
-                spec.density,
-                &g,
-                &walls,
-                Some(tie_pose),
-            )
-            .map_err(eng("seating"))?;
-            match w.initialize() {
-                Ok(()) => break w,
-                Err(DemError::InitialOverlap { body_b, .. }) if body_b == tie && raised < 20 => {
-                    tie_pose.position.z += 0.005;
-                    raised += 1;
-                }
-                Err(e) => return Err(eng("seating")(e)),
-            }
-        };
-        world
-            .set_local_damping(spec.local_damping)
-            .map_err(eng("seating"))?;
-        let seat = |f: f64| {
-            let half = 0.5 * f;
-            [
-                dem::PointLoad {
-                    point: Vec3::new(-g.rail_seat, 0.0, tie_half.z),
-                    force: Vec3::new(0.0, 0.0, -half),
-                },
-                dem::PointLoad {
-                    point: Vec3::new(g.rail_seat, 0.0, tie_half.z),
-                    force: Vec3::new(0.0, 0.0, -half),
-                },
-            ]
-        };
-        world
-            .set_point_loads(tie, &seat(spec.seating_load))
-            .map_err(eng("seating"))?;
-        let (_, ke, ub) = settle_until(&mut world, n, spec, spec.max_settle_time, 0.05)
-            .map_err(eng("seating"))?;
-        say(
-            format!(
-                "seating under {:.0} N: tie bottom at z = {:.4} m, KE/particle {ke:.2e} J, unbalanced {ub:.3}",
-                spec.seating_load,
-                world.position(tie).z - tie_half.z
-            ),
-            &mut log,
-        );
-        // final settling under the tie's own weight with the dynamic contact law
-        world.set_point_loads(tie, &[]).map_err(eng("settling"))?;
-        world
-            .set_contact_table(ContactTable::uniform(1, spec.contact))
-            .map_err(eng("settling"))?;
-        let (settled, ke, ub) = settle_until(&mut world, n, spec, spec.max_settle_time, 0.05)
-            .map_err(eng("settling"))?;
-        say(
-            format!(
-                "settled = {settled}: KE/particle {ke:.2e} J (limit {:.0e}), unbalanced {ub:.4} (limit {}), tie bottom z = {:.4} m",
-                spec.kinetic_energy_per_particle,
-                spec.unbalanced_ratio,
-                world.position(tie).z - tie_half.z
-            ),
-            &mut log,
-        );
-        world.set_local_damping(0.0).map_err(eng("settling"))?;
-        // one undamped step so that the stored forces belong to the dynamic law
-        world.run(1).map_err(eng("settling"))?;
+        // seat the crosstie, settle under the seating load, then under its weight
+        let mut lines = Vec::new();
+        let (world, settled, ke, ub) = seat_tie(
+            spec,
+            config,
+            &shapes,
+            &particles,
+            &keep_q,
+            &walls,
+            tie_bottom,
+            &mut |l| lines.push(l),
+        )?;
+        for l in lines {
+            say(l, &mut log);
+        }
         let report = PrepReport {
             particles: n,
             generated,
