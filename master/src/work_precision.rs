@@ -49,8 +49,9 @@ struct Case {
     predictor: &'static str,
     acceleration: String,
     tolerance: f64,
-    /// Parameters of the `support` unit set on top of the base scene (DEM: time_step, assembly).
-    support: Vec<(String, toml::Value)>,
+    /// Parameters set on top of the base scene: (unit, parameter, value) (DEM: the support's
+    /// time_step and assembly; the perturbation check: the track's speed).
+    overrides: Vec<(String, String, toml::Value)>,
     /// Requested DEM time step (s; 0: not a DEM case).
     dem_step: f64,
 }
@@ -76,19 +77,30 @@ impl Case {
             predictor,
             acceleration: acceleration.to_string(),
             tolerance,
-            support: Vec::new(),
+            overrides: Vec::new(),
             dem_step: 0.0,
         }
     }
 
     /// The same case with the DEM unit's `time_step` (s) and, if given, `assembly`.
     fn with_dem(mut self, time_step: f64, assembly: Option<&Path>) -> Case {
-        self.support = vec![("time_step".into(), time_step.into())];
+        self.overrides.retain(|o| o.0 != "support");
+        self.overrides
+            .push(("support".into(), "time_step".into(), time_step.into()));
         if let Some(a) = assembly {
-            self.support
-                .push(("assembly".into(), a.display().to_string().into()));
+            self.overrides.push((
+                "support".into(),
+                "assembly".into(),
+                a.display().to_string().into(),
+            ));
         }
         self.dem_step = time_step;
+        self
+    }
+
+    /// The same case with one more parameter of `unit` set.
+    fn with_parameter(mut self, unit: &str, key: &str, value: toml::Value) -> Case {
+        self.overrides.push((unit.into(), key.into(), value));
         self
     }
 }
@@ -287,24 +299,22 @@ fn scene_for(
     out: &Path,
 ) -> Result<Scene> {
     let mut t = base.clone();
-    if !case.support.is_empty() {
+    for (unit, key, value) in &case.overrides {
         let units = t
             .get_mut("unit")
             .and_then(|u| u.as_array_mut())
             .context("the base scene has no [[unit]]")?;
-        let support = units
+        let table = units
             .iter_mut()
             .filter_map(|u| u.as_table_mut())
-            .find(|u| u.get("name").and_then(|n| n.as_str()) == Some("support"))
-            .context("the base scene has no unit 'support'")?;
-        let params = support
+            .find(|u| u.get("name").and_then(|n| n.as_str()) == Some(unit.as_str()))
+            .with_context(|| format!("the base scene has no unit '{unit}'"))?;
+        let params = table
             .entry("parameters")
             .or_insert_with(|| toml::Table::new().into())
             .as_table_mut()
-            .context("support.parameters is not a table")?;
-        for (k, v) in &case.support {
-            params.insert(k.clone(), v.clone());
-        }
+            .with_context(|| format!("{unit}.parameters is not a table"))?;
+        params.insert(key.clone(), value.clone());
     }
     let mut exp = toml::Table::new();
     exp.insert("start".into(), 0.0.into());
@@ -1113,6 +1123,44 @@ pub fn run_dem(opts: Options) -> Result<()> {
     }
 
     let base_dt = 0.9 * limit;
+    // sensitivity floor: the same run twice, the train speed changed by 1e-9 relative
+    {
+        let nominal = Case::new(
+            "floor", "floor", "jacobi", true, "first", "previous", iqn, 1.0,
+        )
+        .with_dem(base_dt, None);
+        let speed = 177.0 / 3.6;
+        let perturbed =
+            nominal
+                .clone()
+                .with_parameter("track", "speed", (speed * (1.0 + 1e-9)).into());
+        let runs: Vec<RunOut> = [
+            &nominal.with_parameter("track", "speed", speed.into()),
+            &perturbed,
+        ]
+        .iter()
+        .map(|c| {
+            run_scene(scene_for(
+                &base,
+                &opts.base,
+                c,
+                1e-4,
+                opts.stop,
+                50,
+                &records,
+                &run_dir("floor"),
+            )?)
+            .context("sensitivity check")
+        })
+        .collect::<Result<_>>()?;
+        let e = Reference::on_grid(&runs[0], 1e-4)?.errors(&runs[1])?;
+        let line = format!(
+            "sensitivity floor: IQN-ILS 1 N, h = 1e-4 s, DEM step 0.9 x limit, run twice with the train speed changed by 1e-9 (relative): peak differences u {:.3e}, a {:.3e}, F {:.3e}; RMS u {:.3e}, a {:.3e}, F {:.3e} (relative to the nominal run's peaks; walls {:.1} s, {:.1} s)",
+            e[0].0, e[1].0, e[2].0, e[0].1, e[1].1, e[2].1, runs[0].wall.as_secs_f64(), runs[1].wall.as_secs_f64()
+        );
+        println!("{line}");
+        writeln!(check, "- {line}")?;
+    }
     let scheme_steps: Vec<f64> = if opts.quick {
         vec![1e-4, 2e-4]
     } else {
