@@ -110,7 +110,7 @@ fn contact_stiffness_from_a_tenth_to_a_hundred_times_completes_finite_or_stops_w
         }
     }
     // the assembly's own stiffness and its neighbours run, and a stiffer contact deflects less
-    // (measured: 14.6, 2.33, 0.62 mm); at 100x the settled overlaps, released with 100x the
+    // (measured: 10.6, 1.86, 0.34 mm); at 100x the settled overlaps, released with 100x the
     // force, lift the tie (docs/stability.md §7), so 100x is held to "finite or diagnosed" only
     let down: Vec<f64> = loaded
         .iter()
@@ -119,7 +119,7 @@ fn contact_stiffness_from_a_tenth_to_a_hundred_times_completes_finite_or_stops_w
         .collect();
     assert_eq!(down.len(), 3, "{loaded:?}");
     assert!(down[0] > down[1] && down[1] > down[2], "{loaded:?}");
-    // unloaded at its own stiffness the settled assembly stays at rest (measured 0.4 um)
+    // unloaded at its own stiffness the settled assembly stays at rest (measured 1.1 um)
     let mut inst = instance(&fmu, 0.0, 0.0).unwrap();
     let rest = pulse(&fmu, &mut inst, 0.0).unwrap();
     eprintln!("unloaded, assembly k_n: {rest:?}");
