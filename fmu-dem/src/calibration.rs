@@ -114,8 +114,13 @@ pub struct Calibration {
     pub power_r_squared: f64,
     /// Target support stiffness per rail seat (N/m).
     pub target: f64,
-    /// k_n for the target by the power-law fit (N/m).
+    /// Chosen k_n for the target (N/m): `k_for_target_interpolated` where the target lies between
+    /// two measured points, else `k_for_target_power`.
     pub k_for_target: f64,
+    /// k_n for the target by linear interpolation between the bracketing points (N/m).
+    pub k_for_target_interpolated: Option<f64>,
+    /// k_n for the target by the power-law fit (N/m).
+    pub k_for_target_power: f64,
     /// k_n for the target by the linear fit (N/m).
     pub k_for_target_linear: f64,
 }
@@ -251,6 +256,14 @@ pub fn calibrate(
             "calibration needs two completed runs; failed: {failed:?}"
         )));
     }
+    Ok(fit(points, failed, target))
+}
+
+/// Fits K_full(k_n) of `points` (linear and power law) and picks the k_n for `target`: linear
+/// interpolation between the two measured points that bracket it (in k_n order), else the
+/// power-law fit.
+pub fn fit(mut points: Vec<CalibrationPoint>, failed: Vec<f64>, target: f64) -> Calibration {
+    points.sort_by(|a, b| a.k_n.total_cmp(&b.k_n));
     let x: Vec<f64> = points.iter().map(|p| p.k_n).collect();
     let y: Vec<f64> = points.iter().map(|p| p.stiffness_full).collect();
     let (intercept, slope, r_squared) = linear_fit(&x, &y);
@@ -258,7 +271,12 @@ pub fn calibrate(
     let ly: Vec<f64> = y.iter().map(|v| v.ln()).collect();
     let (la, power_exponent, power_r_squared) = linear_fit(&lx, &ly);
     let power_coefficient = la.exp();
-    Ok(Calibration {
+    let k_for_target_power = 1e6 * (target / power_coefficient).powf(1.0 / power_exponent);
+    let k_for_target_interpolated = x.windows(2).zip(y.windows(2)).find_map(|(kx, ky)| {
+        ((ky[0] - target) * (ky[1] - target) <= 0.0 && ky[0] != ky[1])
+            .then(|| kx[0] + (kx[1] - kx[0]) * (target - ky[0]) / (ky[1] - ky[0]))
+    });
+    Calibration {
         failed,
         points,
         intercept,
@@ -268,9 +286,42 @@ pub fn calibrate(
         power_exponent,
         power_r_squared,
         target,
-        k_for_target: 1e6 * (target / power_coefficient).powf(1.0 / power_exponent),
+        k_for_target: k_for_target_interpolated.unwrap_or(k_for_target_power),
+        k_for_target_interpolated,
+        k_for_target_power,
         k_for_target_linear: (target - intercept) / slope,
-    })
+    }
+}
+
+/// Calibration points read back from [`csv`] output (pulse histories are not in the CSV).
+pub fn points_from_csv(text: &str) -> Result<Vec<CalibrationPoint>, String> {
+    let mut points = Vec::new();
+    for (n, line) in text.lines().enumerate().skip(1) {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let v: Vec<f64> = line
+            .split(',')
+            .map(|x| x.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|e| format!("line {}: {e}", n + 1))?;
+        if v.len() < 11 {
+            return Err(format!("line {}: {} columns, expected 11", n + 1, v.len()));
+        }
+        points.push(CalibrationPoint {
+            k_n: v[0],
+            peak_force: v[2],
+            peak_displacement: v[3],
+            stiffness: v[4],
+            stiffness_full: v[5],
+            reequilibration: v[6],
+            pulse_stiffness: vec![v[7]],
+            pulse_permanent: vec![v[8]],
+            time_step: v[9],
+            wall_time: v[10],
+        });
+    }
+    Ok(points)
 }
 
 /// Least-squares line y = a + b x; returns (a, b, r²).
@@ -318,7 +369,7 @@ pub fn csv(c: &Calibration) -> String {
 
 /// SVG plot: support stiffness (full-model estimate) vs k_n, fit line, target line, chosen k_n.
 pub fn svg(c: &Calibration) -> String {
-    let (w, h, m) = (640.0, 420.0, 60.0);
+    let (w, h, m) = (640.0, 440.0, 64.0);
     let xmax = c
         .points
         .iter()
@@ -367,7 +418,7 @@ pub fn svg(c: &Calibration) -> String {
         );
     }
     let _ = writeln!(s, "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">normal contact stiffness k_n (MN/m), k_s = k_n/2</text>", w / 2.0, h - 15.0);
-    let _ = writeln!(s, "<text x=\"15\" y=\"{}\" transform=\"rotate(-90 15 {})\" text-anchor=\"middle\">support stiffness per rail seat (MN/m)</text>", h / 2.0, h / 2.0);
+    let _ = writeln!(s, "<text x=\"15\" y=\"{}\" transform=\"rotate(-90 15 {})\" text-anchor=\"middle\">support stiffness per rail seat, full-model estimate (MN/m)</text>", h / 2.0, h / 2.0);
     let _ = writeln!(s, "<line x1=\"{m}\" y1=\"{:.1}\" x2=\"{}\" y2=\"{:.1}\" stroke=\"gray\" stroke-dasharray=\"6 4\"/>", py(c.target), w - m, py(c.target));
     let _ = writeln!(s, "<line x1=\"{:.1}\" y1=\"{m}\" x2=\"{:.1}\" y2=\"{}\" stroke=\"gray\" stroke-dasharray=\"6 4\"/>", px(c.k_for_target), px(c.k_for_target), h - m);
     let _ = writeln!(
@@ -400,18 +451,30 @@ pub fn svg(c: &Calibration) -> String {
     }
     let _ = writeln!(
         s,
-        "<text x=\"{}\" y=\"{}\" fill=\"darkorange\">K = {:.3} MN/m · (k_n / 1 MN/m)^{:.3} (r² log = {:.3}); target {:.0} MN/m at k_n = {:.2} MN/m</text>",
+        "<text x=\"{}\" y=\"{}\" font-size=\"11\" fill=\"darkorange\">power: K = {:.3} MN/m · (k_n / 1 MN/m)^{:.3} (r² log = {:.4}); target at k_n = {:.2} MN/m</text>",
         m + 10.0,
         m - 30.0,
         c.power_coefficient / 1e6,
         c.power_exponent,
         c.power_r_squared,
-        c.target / 1e6,
-        c.k_for_target / 1e6
+        c.k_for_target_power / 1e6
     );
     let _ = writeln!(
         s,
-        "<text x=\"{}\" y=\"{}\" fill=\"steelblue\">linear: K = {:.3} MN/m + {:.2} k_n (r² = {:.3}); target at k_n = {:.2} MN/m</text>",
+        "<text x=\"{}\" y=\"{}\" font-size=\"11\">target {:.0} MN/m (dashed) at k_n = {:.2} MN/m ({})</text>",
+        m + 10.0,
+        m - 44.0,
+        c.target / 1e6,
+        c.k_for_target / 1e6,
+        if c.k_for_target_interpolated.is_some() {
+            "interpolated between the measured points"
+        } else {
+            "power-law fit"
+        }
+    );
+    let _ = writeln!(
+        s,
+        "<text x=\"{}\" y=\"{}\" font-size=\"11\" fill=\"steelblue\">linear: K = {:.3} MN/m + {:.3} k_n (r² = {:.4}); target at k_n = {:.2} MN/m</text>",
         m + 10.0,
         m - 14.0,
         c.intercept / 1e6,
@@ -434,6 +497,37 @@ mod tests {
         assert!((p.duration - 0.0831).abs() < 1e-3, "{}", p.duration);
         assert_eq!(p.force(-1.0), 0.0);
         assert!((p.force(0.5 * p.duration) + p.amplitude).abs() < 1e-9);
+    }
+
+    #[test]
+    fn target_is_interpolated_between_bracketing_points() {
+        let pt = |k: f64, kf: f64| CalibrationPoint {
+            k_n: k,
+            peak_force: 1.0,
+            peak_displacement: 1.0,
+            stiffness: kf,
+            stiffness_full: kf,
+            reequilibration: 0.0,
+            pulse_stiffness: vec![kf],
+            pulse_permanent: vec![0.0],
+            time_step: 1e-5,
+            wall_time: 1.0,
+        };
+        // out of order on purpose; the target 100 lies between (16e6, 80) and (24e6, 120)
+        let c = fit(
+            vec![pt(24e6, 120e6), pt(1e6, 10e6), pt(16e6, 80e6)],
+            vec![],
+            100e6,
+        );
+        assert_eq!(c.k_for_target_interpolated, Some(20e6));
+        assert_eq!(c.k_for_target, 20e6);
+        // above every point: the power-law fit
+        let c = fit(vec![pt(1e6, 10e6), pt(16e6, 80e6)], vec![], 200e6);
+        assert!(c.k_for_target_interpolated.is_none());
+        assert_eq!(c.k_for_target, c.k_for_target_power);
+        let back = points_from_csv(&csv(&c)).unwrap();
+        assert_eq!(back.len(), 2);
+        assert_eq!(back[1].stiffness_full, 80e6);
     }
 
     #[test]

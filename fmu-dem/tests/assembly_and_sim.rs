@@ -130,7 +130,8 @@ fn static_load_reaction_equals_load_plus_weight() {
     assert!(s.tie_displacement() < 0.0);
     // consistent with the dynamic support stiffness of the calibration (results/calibration.csv,
     // same assembly, k_n = 2 MN/m): the monotonic static load may be softer than the pulse, by
-    // less than 25 %
+    // less than 25 %. Compared with the first pulse of the calibration run, which like this load
+    // is the first loading from the stored state (the last pulse is conditioned at that k_n).
     let csv = std::fs::read_to_string(
         Path::new(env!("CARGO_MANIFEST_DIR")).join("results/calibration.csv"),
     )
@@ -144,8 +145,8 @@ fn static_load_reaction_equals_load_plus_weight() {
                 .collect::<Vec<_>>()
         })
         .find(|r| (r[0] - 2e6).abs() < 1.0)
-        .map(|r| r[4])
-        .expect("k_n = 2e6 row");
+        .map(|r| r[7])
+        .expect("k_n = 2e6 row with first_pulse_stiffness_N_per_m");
     let k_static = f / s.tie_displacement();
     assert!(
         (k_static / k_dyn - 1.0).abs() < 0.25,

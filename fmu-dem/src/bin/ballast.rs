@@ -104,6 +104,13 @@ enum Command {
         #[arg(long, default_value = "target/ballast/calibration")]
         out_dir: PathBuf,
     },
+    /// Fit and plot of a calibration CSV written by `calibrate` (SVG beside it).
+    CalibrationPlot {
+        csv: PathBuf,
+        /// Target ballast support stiffness per rail seat (N/m).
+        #[arg(long, default_value_t = 1.2e8)]
+        target: f64,
+    },
     /// Wall time per simulated second under a half-sine load, save/restore cost, projections.
     Bench {
         #[arg(long)]
@@ -261,26 +268,49 @@ fn main() -> Result<()> {
             let svg = out_dir.join("calibration.svg");
             std::fs::write(&svg, calibration::svg(&r))?;
             println!("{}", calibration::csv(&r));
+            print_fit(&r, &svg);
             println!(
-                "power fit K = {:.4e} N/m · (k_n/1 MN/m)^{:.4} (r² log {:.4}); linear fit K = {:.4e} + {:.4} k_n (r² {:.4}); k_n for {:.3e} N/m: {:.4e} N/m (power), {:.4e} N/m (linear); similarity factor {:.4}; wrote {} and {} ({:.1} s wall)",
-                r.power_coefficient,
-                r.power_exponent,
-                r.power_r_squared,
-                r.intercept,
-                r.slope,
-                r.r_squared,
-                target,
-                r.k_for_target,
-                r.k_for_target_linear,
+                "similarity factor {:.4}; wrote {} ({:.1} s wall)",
                 calibration::similarity_factor(&a),
                 csv.display(),
-                svg.display(),
                 t.elapsed().as_secs_f64()
             );
+        }
+        Command::CalibrationPlot { csv, target } => {
+            let text = std::fs::read_to_string(&csv)
+                .with_context(|| format!("reading {}", csv.display()))?;
+            let points = calibration::points_from_csv(&text)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", csv.display()))?;
+            let r = calibration::fit(points, vec![], target);
+            let svg = csv.with_extension("svg");
+            std::fs::write(&svg, calibration::svg(&r))?;
+            print_fit(&r, &svg);
         }
         Command::Bench { assembly, duration } => bench(&assembly, duration)?,
     }
     Ok(())
+}
+
+fn print_fit(r: &calibration::Calibration, svg: &std::path::Path) {
+    println!(
+        "power fit K = {:.4e} N/m · (k_n/1 MN/m)^{:.4} (r² log {:.4}); linear fit K = {:.4e} + {:.4} k_n (r² {:.4}); k_n for {:.3e} N/m: {:.4e} N/m chosen ({}), {:.4e} (power), {:.4e} (linear); wrote {}",
+        r.power_coefficient,
+        r.power_exponent,
+        r.power_r_squared,
+        r.intercept,
+        r.slope,
+        r.r_squared,
+        r.target,
+        r.k_for_target,
+        if r.k_for_target_interpolated.is_some() {
+            "interpolated"
+        } else {
+            "power law"
+        },
+        r.k_for_target_power,
+        r.k_for_target_linear,
+        svg.display()
+    );
 }
 
 fn bench(path: &std::path::Path, duration: f64) -> Result<()> {
