@@ -465,6 +465,33 @@ impl Ctx<'_> {
         }
     }
 
+    /// Sphere–wall pair, geometry and law in one (the same arithmetic as `sphere_plane`
+    /// followed by `wall_law`, whose patch term is zero for spheres).
+    #[inline(always)]
+    fn sphere_wall(&self, b: usize, w: usize, h: &mut ContactHistory, dt: f64) -> WallOut {
+        let p = &self.hot[b];
+        let wall = &self.walls[w];
+        let x = self.position[b];
+        let dist = (x - wall.point).dot(wall.normal);
+        let overlap = p.radius - dist;
+        if overlap <= 0.0 {
+            release(h);
+            return WallOut::default();
+        }
+        let normal = -wall.normal;
+        let point = x - wall.normal * (p.radius - 0.5 * overlap);
+        let r = point - x;
+        let vb = self.velocity[b] + self.angular_velocity[b].cross(r);
+        let (mb, mw) = (p.material as usize, wall.material);
+        let params = self.contacts.get(mb, mw);
+        let du = self.contacts.damping_unit(mb, mw);
+        let f = contact_force(params, du, normal, overlap, -vb, p.mass, dt, h);
+        WallOut {
+            force: -f,
+            torque: r.cross(-f),
+        }
+    }
+
     #[inline]
     fn wall_law(
         &self,
@@ -1190,7 +1217,9 @@ impl World {
         if !self.scratch.valid {
             self.build_sum_index();
         }
-        let serial = rayon::current_num_threads() == 1;
+        // one thread, or a list too short to be split anyway: scatter (no hand-over per stage)
+        let serial = rayon::current_num_threads() == 1
+            || self.state.pairs.len() + self.state.wall_pairs.len() <= PAR_MIN_LEN;
         let t0 = Instant::now();
         let State {
             position,
@@ -1302,8 +1331,12 @@ impl World {
             }
             for (p, out) in wall_pairs.iter_mut().zip(wall_out.iter_mut()) {
                 let (b, w) = (p.i as usize, p.j as usize);
-                let g = ctx.wall_geometry(b, w);
-                let o = ctx.wall_law(b, w, g, &mut p.history, dt_shear);
+                let o = if ctx.hot[b].poly {
+                    let g = ctx.wall_geometry(b, w);
+                    ctx.wall_law(b, w, g, &mut p.history, dt_shear)
+                } else {
+                    ctx.sphere_wall(b, w, &mut p.history, dt_shear)
+                };
                 contact_force[b] += o.force;
                 contact_torque[b] += o.torque;
                 *out = o;
@@ -1332,8 +1365,12 @@ impl World {
                 .with_min_len(PAR_MIN_LEN)
                 .for_each(|(p, out)| {
                     let (b, w) = (p.i as usize, p.j as usize);
-                    let g = ctx.wall_geometry(b, w);
-                    *out = ctx.wall_law(b, w, g, &mut p.history, dt_shear);
+                    *out = if ctx.hot[b].poly {
+                        let g = ctx.wall_geometry(b, w);
+                        ctx.wall_law(b, w, g, &mut p.history, dt_shear)
+                    } else {
+                        ctx.sphere_wall(b, w, &mut p.history, dt_shear)
+                    };
                 });
             // without split timing the fused pass is booked as narrow phase + law together
             self.profile.narrow_phase += t0.elapsed().as_secs_f64();
