@@ -1,6 +1,7 @@
 //! Quick single-thread timing of the dem-bench packings, per CPU-second, with a hash of the
 //! final state (to check that a refactor is bit-identical). Not part of the test suite.
-//! Usage: `quickbench spheres|polyhedra STEPS [THREADS]` (needs the dem-bench cache).
+//! Usage: `quickbench spheres|polyhedra STEPS [THREADS]` (needs the dem-bench cache);
+//! `QB_PROFILE=1` turns on the split stage timing.
 use dem::*;
 use std::hash::{Hash, Hasher};
 fn cpu() -> f64 {
@@ -53,6 +54,8 @@ fn main() {
             w.set_velocity(b, v, om).unwrap();
         }
         w.initialize().unwrap();
+        // QB_PROFILE=1: split narrow-phase / contact-law timing (must not change the hash)
+        w.set_profiling(std::env::var("QB_PROFILE").is_ok());
         w.run(30).unwrap();
         let c0 = cpu();
         let t0 = std::time::Instant::now();

@@ -157,6 +157,8 @@ impl Energy {
     }
 }
 
+/// Result of one pair: force on the second body and torques on both (N, N·m). The scatter
+/// path keeps only `force`, of touching pairs, for the `contacts()` probe.
 #[derive(Clone, Copy, Default)]
 struct PairOut {
     force: Vec3,
@@ -1276,22 +1278,58 @@ impl World {
                 .with_min_len(PAR_MIN_LEN)
                 .for_each(|(p, g)| *g = ctx.wall_geometry(p.i as usize, p.j as usize));
             let t1 = Instant::now();
-            pairs
-                .par_iter_mut()
-                .zip(pair_out.par_iter_mut())
-                .zip(geometry.par_iter())
-                .with_min_len(PAR_MIN_LEN)
-                .for_each(|((p, out), g)| {
-                    *out = ctx.pair_law(p.i as usize, p.j as usize, *g, &mut p.history, dt_shear)
-                });
-            wall_pairs
-                .par_iter_mut()
-                .zip(wall_out.par_iter_mut())
-                .zip(wall_geometry.par_iter())
-                .with_min_len(PAR_MIN_LEN)
-                .for_each(|((p, out), g)| {
-                    *out = ctx.wall_law(p.i as usize, p.j as usize, *g, &mut p.history, dt_shear)
-                });
+            if serial {
+                // the law pass scatters, as the fused serial pass does
+                contact_force.fill(Vec3::ZERO);
+                contact_torque.fill(Vec3::ZERO);
+                for ((p, out), g) in pairs
+                    .iter_mut()
+                    .zip(pair_out.iter_mut())
+                    .zip(geometry.iter())
+                {
+                    let (i, j) = (p.i as usize, p.j as usize);
+                    if g.is_none() {
+                        ctx.release_pair(&mut p.history);
+                        continue;
+                    }
+                    let o = ctx.pair_law(i, j, *g, &mut p.history, dt_shear);
+                    contact_force[j] += o.force;
+                    contact_torque[j] += o.torque_j;
+                    contact_force[i] -= o.force;
+                    contact_torque[i] += o.torque_i;
+                    out.force = o.force;
+                }
+                for ((p, out), g) in wall_pairs
+                    .iter_mut()
+                    .zip(wall_out.iter_mut())
+                    .zip(wall_geometry.iter())
+                {
+                    let b = p.i as usize;
+                    let o = ctx.wall_law(b, p.j as usize, *g, &mut p.history, dt_shear);
+                    contact_force[b] += o.force;
+                    contact_torque[b] += o.torque;
+                    out.force = o.force;
+                }
+            } else {
+                pairs
+                    .par_iter_mut()
+                    .zip(pair_out.par_iter_mut())
+                    .zip(geometry.par_iter())
+                    .with_min_len(PAR_MIN_LEN)
+                    .for_each(|((p, out), g)| {
+                        *out =
+                            ctx.pair_law(p.i as usize, p.j as usize, *g, &mut p.history, dt_shear)
+                    });
+                wall_pairs
+                    .par_iter_mut()
+                    .zip(wall_out.par_iter_mut())
+                    .zip(wall_geometry.par_iter())
+                    .with_min_len(PAR_MIN_LEN)
+                    .for_each(|((p, out), g)| {
+                        *out =
+                            ctx.wall_law(p.i as usize, p.j as usize, *g, &mut p.history, dt_shear)
+                    });
+            }
             let t2 = Instant::now();
             self.profile.narrow_phase += (t1 - t0).as_secs_f64();
             self.profile.contact_law += (t2 - t1).as_secs_f64();
@@ -1310,7 +1348,7 @@ impl World {
                         contact_torque[j] += o.torque_j;
                         contact_force[i] -= o.force;
                         contact_torque[i] += o.torque_i;
-                        *out = o;
+                        out.force = o.force;
                     }
                     continue;
                 }
@@ -1326,8 +1364,8 @@ impl World {
                 contact_torque[j] += o.torque_j;
                 contact_force[i] -= o.force;
                 contact_torque[i] += o.torque_i;
-                // kept for the `contacts()` probe, which reads touching pairs only
-                *out = o;
+                // the force alone is kept, for the `contacts()` probe (touching pairs only)
+                out.force = o.force;
             }
             for (p, out) in wall_pairs.iter_mut().zip(wall_out.iter_mut()) {
                 let (b, w) = (p.i as usize, p.j as usize);
@@ -1339,7 +1377,7 @@ impl World {
                 };
                 contact_force[b] += o.force;
                 contact_torque[b] += o.torque;
-                *out = o;
+                out.force = o.force;
             }
             self.profile.narrow_phase += t0.elapsed().as_secs_f64();
         } else {
@@ -1376,7 +1414,7 @@ impl World {
             self.profile.narrow_phase += t0.elapsed().as_secs_f64();
         }
         let t3 = Instant::now();
-        let gathered = !serial || self.profiling;
+        let gathered = !serial;
         let gravity = self.config.gravity;
         let alpha = self.config.local_damping;
         let loads = &self.loads;
