@@ -157,6 +157,8 @@ impl Energy {
     }
 }
 
+/// Result of one pair: force on the second body and torques on both (N, N·m). The scatter
+/// path keeps only `force`, of touching pairs, for the `contacts()` probe.
 #[derive(Clone, Copy, Default)]
 struct PairOut {
     force: Vec3,
@@ -462,6 +464,33 @@ impl Ctx<'_> {
             Shape::Polyhedron(poly) => {
                 polyhedron_plane(poly, &self.pose(b), wall.point, wall.normal)
             }
+        }
+    }
+
+    /// Sphere–wall pair, geometry and law in one (the same arithmetic as `sphere_plane`
+    /// followed by `wall_law`, whose patch term is zero for spheres).
+    #[inline(always)]
+    fn sphere_wall(&self, b: usize, w: usize, h: &mut ContactHistory, dt: f64) -> WallOut {
+        let p = &self.hot[b];
+        let wall = &self.walls[w];
+        let x = self.position[b];
+        let dist = (x - wall.point).dot(wall.normal);
+        let overlap = p.radius - dist;
+        if overlap <= 0.0 {
+            release(h);
+            return WallOut::default();
+        }
+        let normal = -wall.normal;
+        let point = x - wall.normal * (p.radius - 0.5 * overlap);
+        let r = point - x;
+        let vb = self.velocity[b] + self.angular_velocity[b].cross(r);
+        let (mb, mw) = (p.material as usize, wall.material);
+        let params = self.contacts.get(mb, mw);
+        let du = self.contacts.damping_unit(mb, mw);
+        let f = contact_force(params, du, normal, overlap, -vb, p.mass, dt, h);
+        WallOut {
+            force: -f,
+            torque: r.cross(-f),
         }
     }
 
@@ -1190,7 +1219,9 @@ impl World {
         if !self.scratch.valid {
             self.build_sum_index();
         }
-        let serial = rayon::current_num_threads() == 1;
+        // one thread, or a list too short to be split anyway: scatter (no hand-over per stage)
+        let serial = rayon::current_num_threads() == 1
+            || self.state.pairs.len() + self.state.wall_pairs.len() <= PAR_MIN_LEN;
         let t0 = Instant::now();
         let State {
             position,
@@ -1247,22 +1278,58 @@ impl World {
                 .with_min_len(PAR_MIN_LEN)
                 .for_each(|(p, g)| *g = ctx.wall_geometry(p.i as usize, p.j as usize));
             let t1 = Instant::now();
-            pairs
-                .par_iter_mut()
-                .zip(pair_out.par_iter_mut())
-                .zip(geometry.par_iter())
-                .with_min_len(PAR_MIN_LEN)
-                .for_each(|((p, out), g)| {
-                    *out = ctx.pair_law(p.i as usize, p.j as usize, *g, &mut p.history, dt_shear)
-                });
-            wall_pairs
-                .par_iter_mut()
-                .zip(wall_out.par_iter_mut())
-                .zip(wall_geometry.par_iter())
-                .with_min_len(PAR_MIN_LEN)
-                .for_each(|((p, out), g)| {
-                    *out = ctx.wall_law(p.i as usize, p.j as usize, *g, &mut p.history, dt_shear)
-                });
+            if serial {
+                // the law pass scatters, as the fused serial pass does
+                contact_force.fill(Vec3::ZERO);
+                contact_torque.fill(Vec3::ZERO);
+                for ((p, out), g) in pairs
+                    .iter_mut()
+                    .zip(pair_out.iter_mut())
+                    .zip(geometry.iter())
+                {
+                    let (i, j) = (p.i as usize, p.j as usize);
+                    if g.is_none() {
+                        ctx.release_pair(&mut p.history);
+                        continue;
+                    }
+                    let o = ctx.pair_law(i, j, *g, &mut p.history, dt_shear);
+                    contact_force[j] += o.force;
+                    contact_torque[j] += o.torque_j;
+                    contact_force[i] -= o.force;
+                    contact_torque[i] += o.torque_i;
+                    out.force = o.force;
+                }
+                for ((p, out), g) in wall_pairs
+                    .iter_mut()
+                    .zip(wall_out.iter_mut())
+                    .zip(wall_geometry.iter())
+                {
+                    let b = p.i as usize;
+                    let o = ctx.wall_law(b, p.j as usize, *g, &mut p.history, dt_shear);
+                    contact_force[b] += o.force;
+                    contact_torque[b] += o.torque;
+                    out.force = o.force;
+                }
+            } else {
+                pairs
+                    .par_iter_mut()
+                    .zip(pair_out.par_iter_mut())
+                    .zip(geometry.par_iter())
+                    .with_min_len(PAR_MIN_LEN)
+                    .for_each(|((p, out), g)| {
+                        *out =
+                            ctx.pair_law(p.i as usize, p.j as usize, *g, &mut p.history, dt_shear)
+                    });
+                wall_pairs
+                    .par_iter_mut()
+                    .zip(wall_out.par_iter_mut())
+                    .zip(wall_geometry.par_iter())
+                    .with_min_len(PAR_MIN_LEN)
+                    .for_each(|((p, out), g)| {
+                        *out =
+                            ctx.wall_law(p.i as usize, p.j as usize, *g, &mut p.history, dt_shear)
+                    });
+            }
             let t2 = Instant::now();
             self.profile.narrow_phase += (t1 - t0).as_secs_f64();
             self.profile.contact_law += (t2 - t1).as_secs_f64();
@@ -1281,7 +1348,7 @@ impl World {
                         contact_torque[j] += o.torque_j;
                         contact_force[i] -= o.force;
                         contact_torque[i] += o.torque_i;
-                        *out = o;
+                        out.force = o.force;
                     }
                     continue;
                 }
@@ -1297,16 +1364,20 @@ impl World {
                 contact_torque[j] += o.torque_j;
                 contact_force[i] -= o.force;
                 contact_torque[i] += o.torque_i;
-                // kept for the `contacts()` probe, which reads touching pairs only
-                *out = o;
+                // the force alone is kept, for the `contacts()` probe (touching pairs only)
+                out.force = o.force;
             }
             for (p, out) in wall_pairs.iter_mut().zip(wall_out.iter_mut()) {
                 let (b, w) = (p.i as usize, p.j as usize);
-                let g = ctx.wall_geometry(b, w);
-                let o = ctx.wall_law(b, w, g, &mut p.history, dt_shear);
+                let o = if ctx.hot[b].poly {
+                    let g = ctx.wall_geometry(b, w);
+                    ctx.wall_law(b, w, g, &mut p.history, dt_shear)
+                } else {
+                    ctx.sphere_wall(b, w, &mut p.history, dt_shear)
+                };
                 contact_force[b] += o.force;
                 contact_torque[b] += o.torque;
-                *out = o;
+                out.force = o.force;
             }
             self.profile.narrow_phase += t0.elapsed().as_secs_f64();
         } else {
@@ -1332,14 +1403,18 @@ impl World {
                 .with_min_len(PAR_MIN_LEN)
                 .for_each(|(p, out)| {
                     let (b, w) = (p.i as usize, p.j as usize);
-                    let g = ctx.wall_geometry(b, w);
-                    *out = ctx.wall_law(b, w, g, &mut p.history, dt_shear);
+                    *out = if ctx.hot[b].poly {
+                        let g = ctx.wall_geometry(b, w);
+                        ctx.wall_law(b, w, g, &mut p.history, dt_shear)
+                    } else {
+                        ctx.sphere_wall(b, w, &mut p.history, dt_shear)
+                    };
                 });
             // without split timing the fused pass is booked as narrow phase + law together
             self.profile.narrow_phase += t0.elapsed().as_secs_f64();
         }
         let t3 = Instant::now();
-        let gathered = !serial || self.profiling;
+        let gathered = !serial;
         let gravity = self.config.gravity;
         let alpha = self.config.local_damping;
         let loads = &self.loads;
