@@ -136,6 +136,8 @@ pub struct ParticleMeasures {
     /// Largest |a| within ±20 ms of a power-car / coach axle's displacement peak.
     pub max_locomotive: f64,
     pub max_coach: f64,
+    /// Root mean square over the run (less dominated by single impacts than the extremes).
+    pub rms: f64,
 }
 
 /// Measures of one fabric histogram (Figure 14).
@@ -282,6 +284,11 @@ pub fn measure(run: &Run, data: &Series) -> Result<RunMeasures, ReportError> {
                 max_down: -p.iter().copied().fold(0.0, f64::min),
                 max_locomotive,
                 max_coach,
+                rms: if p.is_empty() {
+                    0.0
+                } else {
+                    (p.iter().map(|v| v * v).sum::<f64>() / p.len() as f64).sqrt()
+                },
             })
         })
         .collect::<Result<Vec<_>, series::SeriesError>>()?;
@@ -618,20 +625,21 @@ pub fn build(set: &ReportSet, out: &Path) -> Result<Vec<RunMeasures>, ReportErro
         let _ = writeln!(md, "\n### Traced particles (Figure 13; paper: particle 1 below the tie end > particle 2 below the centre, both growing with spacing, locomotives > coaches)\n");
         let _ = writeln!(
             md,
-            "| run | particle | max up / down (g) | max near power-car / coach axles (g) |"
+            "| run | particle | max up / down (g) | max near power-car / coach axles (g) | rms (g) |"
         );
-        let _ = writeln!(md, "|---|---|---|---|");
+        let _ = writeln!(md, "|---|---|---|---|---|");
         for m in &with_particles {
             for p in &m.particles {
                 let _ = writeln!(
                     md,
-                    "| {} | {} | {:.3} / {:.3} | {:.3} / {:.3} |",
+                    "| {} | {} | {:.3} / {:.3} | {:.3} / {:.3} | {:.3} |",
                     m.label,
                     p.column,
                     p.max_up / G,
                     p.max_down / G,
                     p.max_locomotive / G,
-                    p.max_coach / G
+                    p.max_coach / G,
+                    p.rms / G
                 );
             }
         }
@@ -798,6 +806,12 @@ pub fn build(set: &ReportSet, out: &Path) -> Result<Vec<RunMeasures>, ReportErro
                 "| max \\|a\\| of particle {} | {} | larger with spacing |",
                 k + 1,
                 change(peak(&lo.particles[k]), peak(&hi.particles[k]))
+            );
+            let _ = writeln!(
+                md,
+                "| rms a of particle {} | {} | (not stated) |",
+                k + 1,
+                change(lo.particles[k].rms, hi.particles[k].rms)
             );
         }
         if let (Some(a), Some(b)) = (lo.fabrics.last(), hi.fabrics.last()) {

@@ -197,6 +197,7 @@ fn dem_runs_report_particles_fabric_maximum_and_missing_runs() {
     assert!((p1.max_up - 2.0 * m.max_up_acceleration).abs() < 1e-9 * p1.max_up);
     assert!((p2.max_down - m.max_down_acceleration).abs() < 1e-9 * p2.max_down);
     assert!(p1.max_locomotive > p1.max_coach, "power cars shake more");
+    assert!((p1.rms - 2.0 * p2.rms).abs() < 1e-9 * p1.rms && p2.rms > 0.0);
     assert_eq!(m.fabrics.len(), 1);
     let f = &m.fabrics[0];
     assert_eq!((f.contacts, f.max_force), (6, 12.5));
