@@ -4,9 +4,9 @@
 //! Co-Simulation FMU (modelIdentifier `dem`) that replaces the mass blocks of one crosstie.
 //!
 //! Physics (no FMI): [`gradation`] (AREMA No. 24 sizes), [`shapes`] (polyhedra and their
-//! angularity index), [`assembly`] (box, preparation, checks, file), [`sim`] (loads in, crosstie
-//! motion out, rollback), [`probes`] (particle accelerations, contact fabric, VTK),
-//! [`conditioning`] (load cycles before use), [`calibration`] (support stiffness vs contact
+//! angularity index), [`assembly`] (box, preparation, subgrade option, checks, file), [`sim`]
+//! (loads in, crosstie motion out, rollback), [`probes`] (particle accelerations, contact fabric,
+//! VTK), [`conditioning`] (load cycles before use), [`calibration`] (support stiffness vs contact
 //! stiffness). FMI glue: [`unit`].
 //! The DEM engine itself is the `dem` crate.
 

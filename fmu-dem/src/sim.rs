@@ -9,7 +9,7 @@
 //! reference (`Arc`) and the time-varying engine `State` by value, and leaves the world unbuilt;
 //! `clone_from` into a live simulation restores the state into its existing world (no rebuild).
 
-use crate::assembly::{Assembly, AssemblyError};
+use crate::assembly::{Assembly, AssemblyError, Subgrade};
 use crate::probes::{self, FabricSpec};
 use dem::{ContactParams, PointLoad, State, Vec3, World};
 use serde::{Deserialize, Serialize};
@@ -59,6 +59,8 @@ pub struct Sim {
     reaction0: f64,
     probes: [usize; 2],
     retries: u64,
+    /// Base plate body and its subgrade spring–dashpot (from the assembly).
+    plate: Option<(usize, Subgrade)>,
 }
 
 impl Sim {
@@ -111,6 +113,7 @@ impl Sim {
             seat_z0: 0.0,
             reaction0: 0.0,
             probes,
+            plate: assembly.plate().zip(assembly.subgrade),
             assembly,
             retries: 0,
         };
@@ -293,6 +296,43 @@ impl Sim {
         Ok(())
     }
 
+    /// `n` engine steps; with a subgrade the spring–dashpot force on the plate is updated from the
+    /// plate's height and velocity before every step (explicit, like the contact forces).
+    fn step_engine(&mut self, n: u64) -> Result<(), dem::DemError> {
+        let plate = self.plate;
+        let w = self.world.as_mut().expect("world is built before stepping");
+        match plate {
+            None => w.run(n),
+            Some((p, sg)) => {
+                for _ in 0..n {
+                    let f = sg.force(w.position(p).z, w.velocity(p).z);
+                    w.set_point_loads(
+                        p,
+                        &[PointLoad {
+                            point: Vec3::ZERO,
+                            force: Vec3::new(0.0, 0.0, f),
+                        }],
+                    )?;
+                    w.run(1)?;
+                }
+                Ok(())
+            }
+        }
+    }
+
+    /// Height of the base plate's centroid (m), with a subgrade.
+    pub fn plate_height(&self) -> Option<f64> {
+        self.plate.map(|(p, _)| self.world_ref().position(p).z)
+    }
+
+    /// Vertical force of the subgrade spring–dashpot on the plate (N, up positive).
+    pub fn subgrade_force(&self) -> Option<f64> {
+        self.plate.map(|(p, sg)| {
+            let w = self.world_ref();
+            sg.force(w.position(p).z, w.velocity(p).z)
+        })
+    }
+
     /// Runs `n` steps, stopping at requested probe output times.
     fn run_with_probes(&mut self, n: u64) -> Result<(), AssemblyError> {
         let mut left = n;
@@ -305,8 +345,8 @@ impl Sim {
                 Some(_) => 1,
                 None => left,
             };
-            self.world()?
-                .run(k)
+            self.world()?;
+            self.step_engine(k)
                 .map_err(|source| AssemblyError::Engine {
                     phase: "dynamic step",
                     source,
@@ -368,9 +408,10 @@ impl Sim {
         let w = self.world()?;
         w.set_time_step(dt).map_err(e)?;
         w.set_local_damping(alpha).map_err(e)?;
-        w.run((duration / dt).ceil() as u64).map_err(e)?;
+        self.step_engine((duration / dt).ceil() as u64).map_err(e)?;
+        let w = self.world()?;
         w.set_local_damping(0.0).map_err(e)?;
-        w.run(1).map_err(e)?;
+        self.step_engine(1).map_err(e)?;
         self.seat_z0 = self.seat_height();
         self.reaction0 = self.reaction();
         Ok(())
@@ -394,9 +435,10 @@ impl Sim {
         let w = self.world()?;
         w.set_time_step(dt).map_err(e)?;
         w.set_local_damping(alpha).map_err(e)?;
-        w.run((duration / dt).ceil() as u64).map_err(e)?;
+        self.step_engine((duration / dt).ceil() as u64).map_err(e)?;
+        let w = self.world()?;
         w.set_local_damping(0.0).map_err(e)?;
-        w.run(1).map_err(e)?;
+        self.step_engine(1).map_err(e)?;
         Ok(())
     }
 
@@ -440,7 +482,12 @@ impl Sim {
         let t0 = w.time();
         let chunk = ((0.005 / dt).ceil() as u64).max(1);
         let result = loop {
-            crate::assembly::run_robust(w, chunk).map_err(e)?;
+            if self.plate.is_some() {
+                self.step_engine(chunk).map_err(e)?;
+            } else {
+                crate::assembly::run_robust(self.world()?, chunk).map_err(e)?;
+            }
+            let w = self.world_ref();
             let (ke, ub) = crate::assembly::equilibrium_measures(w, n);
             let ok = ke <= ke_limit && ub <= ub_limit;
             let t = w.time() - t0;
@@ -448,8 +495,8 @@ impl Sim {
                 break (ok, ke, ub);
             }
         };
-        w.set_local_damping(0.0).map_err(e)?;
-        w.run(1).map_err(e)?;
+        self.world()?.set_local_damping(0.0).map_err(e)?;
+        self.step_engine(1).map_err(e)?;
         Ok(result)
     }
 
@@ -548,6 +595,7 @@ impl Clone for Sim {
             reaction0: self.reaction0,
             probes: self.probes,
             retries: self.retries,
+            plate: self.plate,
         }
     }
 
@@ -613,6 +661,7 @@ impl Serialize for Sim {
 impl<'de> Deserialize<'de> for Sim {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let x = SimData::deserialize(d)?;
+        let plate = x.assembly.plate().zip(x.assembly.subgrade);
         Ok(Sim {
             assembly: Arc::new(x.assembly),
             options: x.options,
@@ -626,6 +675,7 @@ impl<'de> Deserialize<'de> for Sim {
             reaction0: x.reaction0,
             probes: x.probes,
             retries: 0,
+            plate,
         })
     }
 }

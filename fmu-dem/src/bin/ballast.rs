@@ -104,6 +104,25 @@ enum Command {
         #[arg(long, default_value = "target/ballast/calibration")]
         out_dir: PathBuf,
     },
+    /// Replaces the rigid base by a base plate on a subgrade spring–dashpot and settles.
+    Subgrade {
+        assembly: PathBuf,
+        /// Subgrade stiffness k_f under the whole box (N/m); default: Zhai's 7.75e7 N/m per rail
+        /// seat × 2 (parameters.md §3).
+        #[arg(long, default_value_t = 1.55e8)]
+        kf: f64,
+        /// Subgrade damping c_f (N·s/m); default: Zhai's 3.115e4 per rail seat × 2.
+        #[arg(long, default_value_t = 6.23e4)]
+        cf: f64,
+        /// Plate thickness (m).
+        #[arg(long, default_value_t = 0.05)]
+        plate_thickness: f64,
+        /// Plate mass (kg); default: 2650 kg/m³ × box plan × thickness.
+        #[arg(long)]
+        plate_mass: Option<f64>,
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Fit and plot of a calibration CSV written by `calibrate` (SVG beside it).
     CalibrationPlot {
         csv: PathBuf,
@@ -275,6 +294,21 @@ fn main() -> Result<()> {
                 csv.display(),
                 t.elapsed().as_secs_f64()
             );
+        }
+        Command::Subgrade {
+            assembly,
+            kf,
+            cf,
+            plate_thickness,
+            plate_mass,
+            out,
+        } => {
+            let a = Assembly::read(&assembly)?;
+            let g = a.spec.geometry;
+            let m = plate_mass.unwrap_or(2650.0 * g.box_length * g.box_width * plate_thickness);
+            let b = a.with_subgrade(kf, cf, m, plate_thickness, |s| eprintln!("{s}"))?;
+            b.write(&out)?;
+            println!("wrote {}", out.display());
         }
         Command::CalibrationPlot { csv, target } => {
             let text = std::fs::read_to_string(&csv)
