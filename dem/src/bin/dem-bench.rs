@@ -14,42 +14,22 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
+/// Throughput benchmark of the DEM engine against LAMMPS.
+#[derive(clap::Parser)]
+#[command(about)]
 struct Args {
+    /// Steps timed for the spheres (the polyhedra run a quarter of them).
+    #[arg(long, default_value_t = 2000)]
     steps: u64,
+    /// Particles in each packing.
+    #[arg(long, default_value_t = 10_080)]
     count: usize,
+    /// Run only one case.
+    #[arg(long, value_parser = ["spheres", "polyhedra"])]
     only: Option<String>,
+    /// Skip the LAMMPS run.
+    #[arg(long = "no-lammps", action = clap::ArgAction::SetFalse)]
     lammps: bool,
-}
-
-fn parse_args() -> Args {
-    let mut a = Args {
-        steps: 2000,
-        count: 10_080,
-        only: None,
-        lammps: true,
-    };
-    let v: Vec<String> = std::env::args().skip(1).collect();
-    let mut i = 0;
-    while i < v.len() {
-        match v[i].as_str() {
-            "--steps" => {
-                a.steps = v[i + 1].parse().expect("--steps N");
-                i += 1;
-            }
-            "--count" => {
-                a.count = v[i + 1].parse().expect("--count N");
-                i += 1;
-            }
-            "--only" => {
-                a.only = Some(v[i + 1].clone());
-                i += 1;
-            }
-            "--no-lammps" => a.lammps = false,
-            other => panic!("unknown argument {other}"),
-        }
-        i += 1;
-    }
-    a
 }
 
 /// Seconds of wall clock allowed for settling one packing (`DEM_BENCH_SETTLE_S`, default 900).
@@ -393,7 +373,7 @@ fn print_profile(p: &dem::Profile, split: bool) {
 }
 
 fn main() {
-    let args = parse_args();
+    let args = <Args as clap::Parser>::parse();
     let t_all = Instant::now();
     let poly = ParticleKind::Polyhedron {
         vertices: 14,
