@@ -208,12 +208,13 @@ fn probes_write_fabric_histogram_and_vtk_at_requested_times() {
 }
 
 /// The shipped assembly is traffic-conditioned (docs/fmu-dem.md, "Conditioning"): one further
-/// ACELA pulse at the preset amplitude leaves a permanent settlement small compared with the
-/// pulse's elastic (recovered) displacement. Bound: 1/8. The passage has 8 power-car axles at this
-/// load; at ≤ 1/8 each they settle the tie by less than one elastic displacement together, so the
-/// tie stays on the ballast under the power cars instead of hanging from the rail after the first
-/// axle as the unconditioned box did (its first pulse: permanent 1.9 mm, 2.3 × the elastic
-/// 0.8 mm). The 24 lighter coach axles are not covered by this bound (docs/fmu-dem.md).
+/// ACELA pulse at the preset amplitude leaves a permanent settlement that is small compared with
+/// the pulse's elastic (recovered) displacement. Bound: 1/8 for a single pulse. The passage has 8
+/// power-car axles at this load; at ≤ 1/8 each they settle the tie by less than one elastic
+/// displacement together, so the tie stays on the ballast instead of hanging from the rail after
+/// the first axle as the unconditioned box did (its first pulse: permanent 1.9 mm, 2.3 × the
+/// elastic 0.8 mm). Single pulses of the shaken-down file scatter by ±8 % around a mean near
+/// zero (cycles 43–84 of the conditioning), hence no tighter single-pulse bound.
 #[test]
 fn conditioned_assembly_settles_little_under_a_further_pulse() {
     let a = assembly();
