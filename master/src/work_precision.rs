@@ -452,6 +452,62 @@ struct Row {
 }
 
 impl Row {
+    /// A step not run because a smaller one of the same case failed.
+    fn skipped(case: &Case, h: f64) -> Row {
+        Row {
+            case: case.clone(),
+            h,
+            status: "skipped (smaller step failed)".into(),
+            wall: f64::NAN,
+            mean_iterations: f64::NAN,
+            max_iterations: 0,
+            errors: vec![(f64::INFINITY, f64::INFINITY); 3],
+        }
+    }
+
+    /// The row of one run: its errors against `reference`, or the first line of its failure.
+    /// `inaccurate` is the status of a run with a peak error of 100 % or more.
+    fn of_run(
+        case: &Case,
+        h: f64,
+        run: Result<RunOut>,
+        reference: &Reference,
+        inaccurate: &str,
+    ) -> Result<Row> {
+        Ok(match run {
+            Ok(r) => {
+                let errors = reference.errors(&r)?;
+                let status = if errors.iter().all(|e| e.0 < 1.0) {
+                    "ok".to_string()
+                } else {
+                    inaccurate.to_string()
+                };
+                Row {
+                    case: case.clone(),
+                    h,
+                    status,
+                    wall: r.wall.as_secs_f64(),
+                    mean_iterations: r.mean_iterations,
+                    max_iterations: r.max_iterations,
+                    errors,
+                }
+            }
+            Err(e) => {
+                let msg = format!("{e:#}");
+                let first = msg.lines().next().unwrap_or("").replace(',', ";");
+                Row {
+                    case: case.clone(),
+                    h,
+                    status: format!("failed: {}", first.chars().take(200).collect::<String>()),
+                    wall: f64::NAN,
+                    mean_iterations: f64::NAN,
+                    max_iterations: 0,
+                    errors: vec![(f64::INFINITY, f64::INFINITY); 3],
+                }
+            }
+        })
+    }
+
     fn worst(&self) -> f64 {
         self.errors.iter().map(|e| e.0).fold(0.0, f64::max)
     }
@@ -548,15 +604,7 @@ pub fn run(opts: Options) -> Result<()> {
         let mut failed = false;
         for &h in &steps(opts.quick) {
             if failed {
-                rows.push(Row {
-                    case: case.clone(),
-                    h,
-                    status: "skipped (smaller step failed)".into(),
-                    wall: f64::NAN,
-                    mean_iterations: f64::NAN,
-                    max_iterations: 0,
-                    errors: vec![(f64::INFINITY, f64::INFINITY); 3],
-                });
+                rows.push(Row::skipped(&case, h));
                 continue;
             }
             let scene = scene_for(
@@ -569,39 +617,13 @@ pub fn run(opts: Options) -> Result<()> {
                 &records,
                 &run_dir("case"),
             )?;
-            let row = match run_scene(scene) {
-                Ok(r) => {
-                    let errors = reference.errors(&r)?;
-                    let status = if errors.iter().all(|e| e.0 < 1.0) {
-                        "ok".to_string()
-                    } else {
-                        "inaccurate (a peak error >= 100 %; stops the sweep of this case)"
-                            .to_string()
-                    };
-                    Row {
-                        case: case.clone(),
-                        h,
-                        status,
-                        wall: r.wall.as_secs_f64(),
-                        mean_iterations: r.mean_iterations,
-                        max_iterations: r.max_iterations,
-                        errors,
-                    }
-                }
-                Err(e) => {
-                    let msg = format!("{e:#}");
-                    let first = msg.lines().next().unwrap_or("").replace(',', ";");
-                    Row {
-                        case: case.clone(),
-                        h,
-                        status: format!("failed: {}", first.chars().take(160).collect::<String>()),
-                        wall: f64::NAN,
-                        mean_iterations: f64::NAN,
-                        max_iterations: 0,
-                        errors: vec![(f64::INFINITY, f64::INFINITY); 3],
-                    }
-                }
-            };
+            let row = Row::of_run(
+                &case,
+                h,
+                run_scene(scene),
+                &reference,
+                "inaccurate (a peak error >= 100 %; stops the sweep of this case)",
+            )?;
             failed = !row.ok();
             println!(
                 "{:<36} h = {:<7e} {:>8.3} s  it {:>6.3}  peak err u {:.2e} a {:.2e} F {:.2e}  {}",
@@ -947,50 +969,17 @@ fn sweep_case(
     let mut failed = false;
     for &h in steps {
         if failed {
-            rows.push(Row {
-                case: case.clone(),
-                h,
-                status: "skipped (smaller step failed)".into(),
-                wall: f64::NAN,
-                mean_iterations: f64::NAN,
-                max_iterations: 0,
-                errors: vec![(f64::INFINITY, f64::INFINITY); 3],
-            });
+            rows.push(Row::skipped(case, h));
             continue;
         }
         let scene = scene_for(base, base_path, case, h, stop, 50, records, dir)?;
-        let row = match run_scene(scene) {
-            Ok(r) => {
-                let errors = reference.errors(&r)?;
-                let status = if errors.iter().all(|e| e.0 < 1.0) {
-                    "ok".to_string()
-                } else {
-                    "inaccurate (a peak error >= 100 %)".to_string()
-                };
-                Row {
-                    case: case.clone(),
-                    h,
-                    status,
-                    wall: r.wall.as_secs_f64(),
-                    mean_iterations: r.mean_iterations,
-                    max_iterations: r.max_iterations,
-                    errors,
-                }
-            }
-            Err(e) => {
-                let msg = format!("{e:#}");
-                let first = msg.lines().next().unwrap_or("").replace(',', ";");
-                Row {
-                    case: case.clone(),
-                    h,
-                    status: format!("failed: {}", first.chars().take(200).collect::<String>()),
-                    wall: f64::NAN,
-                    mean_iterations: f64::NAN,
-                    max_iterations: 0,
-                    errors: vec![(f64::INFINITY, f64::INFINITY); 3],
-                }
-            }
-        };
+        let row = Row::of_run(
+            case,
+            h,
+            run_scene(scene),
+            reference,
+            "inaccurate (a peak error >= 100 %)",
+        )?;
         failed = row.status.starts_with("failed");
         println!(
             "{:<44} h = {:<7e} dt {:<9.3e} {:>8.2} s  it {:>6.3}  peak err u {:.2e} a {:.2e} F {:.2e}  {}",
