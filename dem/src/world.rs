@@ -166,6 +166,18 @@ struct PairOut {
     torque_j: Vec3,
 }
 
+impl PairOut {
+    /// Adds this pair to the per-body sums of bodies `i` and `j` (the one-thread scatter path;
+    /// always in this order, so that its bits match the gather of the parallel path).
+    #[inline]
+    fn scatter(&self, i: usize, j: usize, force: &mut [Vec3], torque: &mut [Vec3]) {
+        force[j] += self.force;
+        torque[j] += self.torque_j;
+        force[i] -= self.force;
+        torque[i] += self.torque_i;
+    }
+}
+
 #[derive(Clone, Copy, Default)]
 struct WallOut {
     force: Vec3,
@@ -1293,10 +1305,7 @@ impl World {
                         continue;
                     }
                     let o = ctx.pair_law(i, j, *g, &mut p.history, dt_shear);
-                    contact_force[j] += o.force;
-                    contact_torque[j] += o.torque_j;
-                    contact_force[i] -= o.force;
-                    contact_torque[i] += o.torque_i;
+                    o.scatter(i, j, contact_force, contact_torque);
                     out.force = o.force;
                 }
                 for ((p, out), g) in wall_pairs
@@ -1344,10 +1353,7 @@ impl World {
                 let (i, j) = (p.i as usize, p.j as usize);
                 if !ctx.hot[i].poly && !ctx.hot[j].poly {
                     if let Some(o) = ctx.sphere_pair(i, j, &mut p.history, dt_shear) {
-                        contact_force[j] += o.force;
-                        contact_torque[j] += o.torque_j;
-                        contact_force[i] -= o.force;
-                        contact_torque[i] += o.torque_i;
+                        o.scatter(i, j, contact_force, contact_torque);
                         out.force = o.force;
                     }
                     continue;
@@ -1360,10 +1366,7 @@ impl World {
                     continue;
                 }
                 let o = ctx.pair_law(i, j, g, &mut p.history, dt_shear);
-                contact_force[j] += o.force;
-                contact_torque[j] += o.torque_j;
-                contact_force[i] -= o.force;
-                contact_torque[i] += o.torque_i;
+                o.scatter(i, j, contact_force, contact_torque);
                 // the force alone is kept, for the `contacts()` probe (touching pairs only)
                 out.force = o.force;
             }
