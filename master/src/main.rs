@@ -114,7 +114,10 @@ fn main() -> Result<()> {
             stop_after,
             quiet,
         } => {
-            let s = Scene::load(&scene)?;
+            let mut s = Scene::load(&scene)?;
+            if let Some(dir) = &out {
+                s.set_out_dir(dir);
+            }
             let system =
                 System::build(s).with_context(|| format!("setting up {}", scene.display()))?;
             print_header(&system);

@@ -197,7 +197,7 @@ impl Master {
         let out_dir = options
             .out_dir
             .clone()
-            .unwrap_or_else(|| system.scene.dir().join(&system.scene.output.dir));
+            .unwrap_or_else(|| system.scene.out_dir());
         std::fs::create_dir_all(&out_dir).map_err(|e| MasterError::io(&out_dir, e))?;
         let out_dir = out_dir.canonicalize().unwrap_or(out_dir);
         let csv = OutFile::create(&out_dir.join(&system.scene.output.csv))?;
@@ -865,7 +865,8 @@ impl Master {
             .ok_or_else(|| MasterError::io(&master_file, "not a master checkpoint (bad magic)"))?;
         let state: MasterState =
             postcard::from_bytes(body).map_err(|e| MasterError::io(&master_file, e))?;
-        let scene = crate::scene::Scene::load(&state.scene)?;
+        let mut scene = crate::scene::Scene::load(&state.scene)?;
+        scene.set_out_dir(options.out_dir.as_ref().unwrap_or(&state.out_dir));
         let mut system = System::build(scene)?;
         let names: Vec<String> = system.units.iter().map(|u| u.name.clone()).collect();
         if names != state.units {

@@ -66,6 +66,9 @@ pub struct Scene {
     /// The scene text, for line numbers (not in the file).
     #[serde(skip)]
     pub text: String,
+    /// Output folder set by the caller (the CLI's `--out`), in place of `[output] dir`.
+    #[serde(skip)]
+    pub out_override: Option<PathBuf>,
 }
 
 /// `[experiment]`.
@@ -90,7 +93,8 @@ pub struct Unit {
     /// Path of the `.fmu`; relative paths are relative to the scene file; a leading
     /// `{fmu_dir}` is replaced by `$TRACK_COSIM_FMU_DIR` (default `<scene dir>/../target/fmu`).
     pub fmu: Spanned<String>,
-    /// Parameter (or start) values by variable name.
+    /// Parameter (or start) values by variable name. In a string value, `{out_dir}` stands for
+    /// the run's output folder ([`Scene::out_dir`]), so a unit's own files land beside the CSV.
     #[serde(default)]
     pub parameters: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
     /// Treat as a direct-feedthrough unit evaluated after the stepped units (default: from
@@ -569,6 +573,27 @@ impl Scene {
             .parent()
             .map(Path::to_path_buf)
             .unwrap_or_else(|| PathBuf::from("."))
+    }
+
+    /// The run's output folder: the caller's override, else `[output] dir` relative to the scene
+    /// file.
+    pub fn out_dir(&self) -> PathBuf {
+        self.out_override
+            .clone()
+            .unwrap_or_else(|| self.dir().join(&self.output.dir))
+    }
+
+    /// Sets the output folder (the CLI's `--out`; a relative path is taken from the current
+    /// folder, as a command-line path is).
+    pub fn set_out_dir(&mut self, dir: &Path) {
+        let dir = if dir.is_absolute() {
+            dir.to_path_buf()
+        } else {
+            std::env::current_dir()
+                .map(|c| c.join(dir))
+                .unwrap_or_else(|_| dir.to_path_buf())
+        };
+        self.out_override = Some(dir);
     }
 
     /// The FMU path of a unit, resolved (see [`Unit::fmu`]).

@@ -440,7 +440,13 @@ impl System {
                         )
                         .into());
                 }
-                set_value(&mut instance, var, value.get_ref()).map_err(|m| {
+                let resolved = match value.get_ref() {
+                    toml::Value::String(v) if v.contains(OUT_DIR) => toml::Value::String(
+                        v.replace(OUT_DIR, &scene.out_dir().display().to_string()),
+                    ),
+                    v => v.clone(),
+                };
+                set_value(&mut instance, var, &resolved).map_err(|m| {
                     scene.invalid(
                         value.span(),
                         format!("unit '{name}', parameter '{}': {m}", var.name),
@@ -781,6 +787,9 @@ fn article(c: Causality) -> &'static str {
         Causality::Independent => "the independent variable",
     }
 }
+
+/// Placeholder in a string parameter for the run's output folder ([`Scene::out_dir`]).
+pub const OUT_DIR: &str = "{out_dir}";
 
 fn set_value(
     instance: &mut Instance,

@@ -151,3 +151,77 @@ fn shipped_scenes_parse_and_check_when_their_fmus_exist() {
     }
     assert!(n >= 2);
 }
+
+/// `{out_dir}` in a string parameter is the run's output folder: `[output] dir` beside the
+/// scene, or the folder given by `--out`. The DEM unit writes its fabric file into it.
+#[test]
+fn out_dir_placeholder_puts_unit_files_beside_the_results() {
+    let dem = common::fmu_dir().join("dem.fmu");
+    if !dem.is_file() {
+        eprintln!("NOT YET: no dem.fmu in {}; test skipped", dem.display());
+        return;
+    }
+    let text = format!(
+        r#"[experiment]
+start = 0.0
+stop = 0.002
+step = 0.001
+
+[[unit]]
+name = "support"
+fmu = "{}"
+parameters = {{ fabric_times = "0", output_dir = "{{out_dir}}/dem" }}
+
+[output]
+dir = "default-out"
+[[output.record]]
+variable = "support.u_tie"
+"#,
+        dem.display()
+    );
+    let scene = scene_file("out-dir-placeholder", &text);
+    let here = scene.parent().unwrap();
+    // the unit writes the first engine step at or after t = 0: fabric_t0.0000x.csv
+    let fabric = |dir: &std::path::Path| {
+        std::fs::read_dir(dir.join("dem")).is_ok_and(|mut d| {
+            d.any(|e| {
+                e.is_ok_and(|e| {
+                    e.file_name()
+                        .to_string_lossy()
+                        .starts_with("fabric_t0.0000")
+                })
+            })
+        })
+    };
+    // no --out: the scene's [output] dir
+    let o = master()
+        .arg("run")
+        .arg(&scene)
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(fabric(&here.join("default-out")));
+    // --out elsewhere (relative to the current folder): the unit follows it
+    let elsewhere = here.join("elsewhere");
+    let o = master()
+        .current_dir(here)
+        .arg("run")
+        .arg(&scene)
+        .arg("--out")
+        .arg("elsewhere")
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        fabric(&elsewhere),
+        "no fabric file in {}",
+        elsewhere.display()
+    );
+    let rows = master::output::read_csv(&elsewhere.join("results.csv"))
+        .unwrap()
+        .1;
+    assert_eq!(rows.len(), 3);
+    assert!(!here.join("{out_dir}").exists());
+}

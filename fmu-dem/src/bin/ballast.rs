@@ -46,6 +46,10 @@ enum Command {
         /// Approximate particle count; sets the size scale (overrides --size-scale).
         #[arg(long)]
         particles: Option<usize>,
+        /// Height of the loose column placed per deposition lift (m; overrides the preset's).
+        /// Taller lifts mean fewer lifts: each lift simulates every particle already placed.
+        #[arg(long)]
+        lift_height: Option<f64>,
         #[arg(long)]
         out: PathBuf,
     },
@@ -147,6 +151,7 @@ fn main() -> Result<()> {
             seed,
             size_scale,
             particles,
+            lift_height,
             out,
         } => {
             let mut spec = match preset {
@@ -162,6 +167,12 @@ fn main() -> Result<()> {
                 }
                 let full = dem_unit::assembly::estimated_count(&spec);
                 spec.size_scale *= (full as f64 / n as f64).cbrt();
+            }
+            if let Some(h) = lift_height {
+                if !(h > 0.0 && h.is_finite()) {
+                    bail!("--lift-height must be a positive length in metres, got {h}");
+                }
+                spec.lift_height = h;
             }
             let t = Instant::now();
             let a = Assembly::prepare(&spec, |s| {
