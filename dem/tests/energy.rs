@@ -92,3 +92,53 @@ fn energy_error_shrinks_with_the_square_of_the_step() {
     println!("measured order {slope:.3}");
     assert!((1.8..2.2).contains(&slope), "measured order {slope}");
 }
+
+/// Duration of the ACELA passage over the 30-tie track (s, docs/track.md): the long run of
+/// docs/stability.md §5.
+const PASSAGE: f64 = 4.402;
+
+#[test]
+fn undamped_assembly_keeps_energy_within_bound_over_a_passage_length() {
+    // Three assemblies over a whole passage (440,200 steps each). A chaotic gas makes single
+    // trajectories noisy, so the bounds are on the worst of three seeds (max over time) and on
+    // their mean (time-mean error).
+    let runs: Vec<(f64, f64, u64)> = (1..=3)
+        .map(|seed| energy_drift(1e-5, PASSAGE, 1e-3, seed))
+        .collect();
+    for (seed, (max, mean, steps)) in runs.iter().enumerate() {
+        println!(
+            "seed {}: {steps} steps, max |ΔE|/E {max:.3e}, time-mean {mean:.3e}",
+            seed + 1
+        );
+    }
+    assert!(runs.iter().all(|r| r.2 == 440_200));
+    let worst = runs.iter().map(|r| r.0).fold(0.0, f64::max);
+    let mean = runs.iter().map(|r| r.1).sum::<f64>() / 3.0;
+    // stated bounds for Δt = 1e-5 s (docs/stability.md §5): max 1e-3, time-mean 3e-4 of the total
+    assert!(worst < 1e-3, "worst energy error {worst}");
+    assert!(mean < 3e-4, "time-mean energy error {mean}");
+}
+
+#[test]
+fn passage_length_energy_error_shrinks_with_the_step() {
+    // The time-mean error over a whole passage, averaged over three assemblies, at three steps.
+    let dts = [2e-5, 1e-5, 5e-6];
+    let pts: Vec<(f64, f64)> = dts
+        .iter()
+        .map(|&dt| {
+            let e = (1..=3)
+                .map(|seed| energy_drift(dt, PASSAGE, 1e-3, seed).1)
+                .sum::<f64>()
+                / 3.0;
+            println!("dt {dt:.1e}: passage time-mean energy error {e:.3e}");
+            (dt.ln(), e.ln())
+        })
+        .collect();
+    let n = pts.len() as f64;
+    let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
+    let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
+    let slope = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
+        / pts.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
+    println!("measured order over a passage {slope:.3}");
+    assert!((1.8..2.2).contains(&slope), "measured order {slope}");
+}
