@@ -11,7 +11,7 @@
 
 use crate::assembly::{Assembly, AssemblyError, Subgrade};
 use crate::probes::{self, FabricSpec};
-use dem::{ContactParams, PointLoad, State, Vec3, World};
+use dem::{ContactParams, Motion, PointLoad, State, Vec3, World};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
@@ -41,6 +41,44 @@ pub struct SimOptions {
     pub vtk_times: Vec<f64>,
     /// Folder for probe files.
     pub output_dir: String,
+    /// Particles whose centroid lies more than this (m) beyond either end of the crosstie, along
+    /// its axis, are held fixed in their settled pose: the far shoulders, which the rail-seat load
+    /// barely reaches, then cost only their contacts with moving particles. `None`: all move.
+    #[serde(default)]
+    pub hold_beyond: Option<f64>,
+}
+
+/// The engine world of `assembly` in its settled state, with the particles beyond `hold_beyond`
+/// (see [`SimOptions::hold_beyond`]) held fixed.
+fn build_world(
+    assembly: &Assembly,
+    contact: ContactParams,
+    time_step: f64,
+    hold_beyond: Option<f64>,
+) -> Result<World, AssemblyError> {
+    let mut w = assembly.world_with(contact, time_step)?;
+    if let Some(d) = hold_beyond {
+        let limit = 0.5 * assembly.spec.geometry.tie_length + d;
+        for b in 0..assembly.particles.len() {
+            if w.position(b).x.abs() > limit {
+                w.set_motion(b, Motion::Fixed)
+                    .map_err(|source| AssemblyError::Engine {
+                        phase: "hold_beyond",
+                        source,
+                    })?;
+            }
+        }
+    }
+    Ok(w)
+}
+
+/// Particles of `assembly` that [`SimOptions::hold_beyond`] = `d` holds fixed.
+pub fn held_count(assembly: &Assembly, d: f64) -> usize {
+    let limit = 0.5 * assembly.spec.geometry.tie_length + d;
+    assembly.state.position[..assembly.particles.len()]
+        .iter()
+        .filter(|x| x.x.abs() > limit)
+        .count()
 }
 
 /// The crosstie–ballast simulation.
@@ -79,7 +117,14 @@ impl Sim {
             contact.normal_stiffness = k;
             contact.shear_stiffness = 0.5 * k;
         }
-        let world = assembly.world_with(contact, time_step)?;
+        if let Some(d) = options.hold_beyond {
+            if !(d >= 0.0 && d.is_finite()) {
+                return Err(AssemblyError::Invalid(format!(
+                    "hold_beyond = {d} m must be >= 0 (or off)"
+                )));
+            }
+        }
+        let world = build_world(&assembly, contact, time_step, options.hold_beyond)?;
         let g = assembly.spec.geometry;
         let seats = [
             Vec3::new(-g.rail_seat, 0.0, 0.5 * g.tie_height),
@@ -125,7 +170,12 @@ impl Sim {
 
     fn world(&mut self) -> Result<&mut World, AssemblyError> {
         if self.world.is_none() {
-            let mut w = self.assembly.world_with(self.contact, self.time_step)?;
+            let mut w = build_world(
+                &self.assembly,
+                self.contact,
+                self.time_step,
+                self.options.hold_beyond,
+            )?;
             if let Some(s) = self.pending.take() {
                 w.restore(s).map_err(|source| AssemblyError::Engine {
                     phase: "restore",

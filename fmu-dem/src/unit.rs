@@ -20,6 +20,7 @@ pub mod vr {
     pub const FABRIC_BANDS: u32 = 7;
     pub const VTK_TIMES: u32 = 8;
     pub const OUTPUT_DIR: u32 = 9;
+    pub const HOLD_BEYOND: u32 = 11;
     pub const F_SEAT: u32 = 10;
     pub const U_TIE: u32 = 20;
     pub const V_TIE: u32 = 21;
@@ -61,6 +62,9 @@ pub const VARIABLES: &[Variable] = &[
         .describe("times (s, comma separated) of VTK snapshots; empty = none"),
     Variable::string_parameter("output_dir", vr::OUTPUT_DIR, "dem-output")
         .describe("folder for probe files (fabric CSV, VTK)"),
+    Variable::parameter("hold_beyond", vr::HOLD_BEYOND, -1.0, "m").describe(
+        "particles more than this beyond the tie ends (along the tie) are held fixed; < 0 = none",
+    ),
     Variable::input("F_seat", vr::F_SEAT, 0.0, "N").describe(
         "force on the crosstie at each rail seat (both seats, x = +-rail_seat), up positive",
     ),
@@ -87,6 +91,7 @@ struct Params {
     assembly: String,
     k_n: f64,
     time_step: f64,
+    hold_beyond: f64,
     probes: [i32; 2],
     fabric_times: String,
     fabric_region: String,
@@ -208,6 +213,7 @@ impl CoSimModel for DemUnit {
                 assembly: String::new(),
                 k_n: 0.0,
                 time_step: 0.0,
+                hold_beyond: -1.0,
                 probes: [-1, -1],
                 fabric_times: String::new(),
                 fabric_region: String::new(),
@@ -225,6 +231,7 @@ impl CoSimModel for DemUnit {
         Ok(match r {
             vr::K_N => self.params.k_n,
             vr::TIME_STEP => self.params.time_step,
+            vr::HOLD_BEYOND => self.params.hold_beyond,
             vr::F_SEAT => self.f_seat,
             _ => {
                 let f = self.f_seat;
@@ -248,6 +255,7 @@ impl CoSimModel for DemUnit {
         match r {
             vr::K_N => self.params.k_n = value,
             vr::TIME_STEP => self.params.time_step = value,
+            vr::HOLD_BEYOND => self.params.hold_beyond = value,
             vr::F_SEAT => self.f_seat = value,
             _ => unreachable!("value reference {r} checked by the FMI layer"),
         }
@@ -330,6 +338,12 @@ impl CoSimModel for DemUnit {
             }
             [v[0], v[1], v[2], v[3], v[4], v[5]]
         };
+        if !self.params.hold_beyond.is_finite() {
+            return Err(ModelError::refused(format!(
+                "hold_beyond = {} m: give a distance >= 0, or < 0 for none",
+                self.params.hold_beyond
+            )));
+        }
         let probe = |p: i32| if p < 0 { None } else { Some(p as usize) };
         let options = SimOptions {
             normal_stiffness: (self.params.k_n > 0.0).then_some(self.params.k_n),
@@ -342,6 +356,7 @@ impl CoSimModel for DemUnit {
             }),
             vtk_times: parse_times("vtk_times", &self.params.vtk_times)?,
             output_dir: self.params.output_dir.clone(),
+            hold_beyond: (self.params.hold_beyond >= 0.0).then_some(self.params.hold_beyond),
         };
         let sim = Sim::new(Arc::new(assembly), options)
             .map_err(|e| ModelError::refused(format!("{}: {e}", path.display())))?;

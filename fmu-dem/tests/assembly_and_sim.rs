@@ -247,3 +247,67 @@ fn conditioned_assembly_settles_little_under_a_further_pulse() {
         c.elastic()
     );
 }
+
+/// Peak |u_tie| (m) over one ACELA pulse (+ 20 ms, 1 ms steps) with `hold_beyond`.
+fn pulse_peak(a: &Arc<Assembly>, hold_beyond: Option<f64>) -> f64 {
+    let pulse = LoadPulse::acela(&a.spec.geometry);
+    let mut s = Sim::new(
+        a.clone(),
+        SimOptions {
+            hold_beyond,
+            ..SimOptions::default()
+        },
+    )
+    .unwrap();
+    let h = 1e-3;
+    let mut peak: f64 = 0.0;
+    for k in 0..((pulse.duration + 0.02) / h).round() as usize {
+        s.advance(h, pulse.force((k as f64 + 0.5) * h), 0.0)
+            .unwrap();
+        peak = peak.max(s.tie_displacement().abs());
+    }
+    peak
+}
+
+#[test]
+fn holding_the_far_shoulders_keeps_equilibrium_rollback_and_the_response() {
+    let a = assembly();
+    let d = 0.1;
+    let held = dem_unit::sim::held_count(&a, d);
+    assert!(held > a.particles.len() / 4, "only {held} particles held");
+    // at rest: the held particles leave the moving ones in the settled balance
+    let mut s = Sim::new(
+        a.clone(),
+        SimOptions {
+            hold_beyond: Some(d),
+            ..SimOptions::default()
+        },
+    )
+    .unwrap();
+    s.advance(5e-3, 0.0, 0.0).unwrap();
+    assert!(
+        s.tie_displacement().abs() < 1e-6,
+        "unloaded tie moved {:.3e} m",
+        s.tie_displacement()
+    );
+    // rollback bit for bit with held particles
+    let saved = s.clone();
+    s.advance(1e-3, -1500.0, -1e5).unwrap();
+    let first = outputs(&s, -1600.0);
+    s.clone_from(&saved);
+    s.advance(1e-3, -1500.0, -1e5).unwrap();
+    assert_eq!(outputs(&s, -1600.0), first);
+    // the response to an ACELA pulse: within 1 % of the all-moving run (measured 0.14 %; the
+    // coupled DEM scene's own sensitivity floor is 0.24 %, docs/work-precision.md)
+    let (all, part) = (pulse_peak(&a, None), pulse_peak(&a, Some(d)));
+    println!("peak u_tie: all moving {all:.6e} m, held beyond {d} m {part:.6e} m");
+    assert!((part / all - 1.0).abs() < 0.01, "{part} vs {all}");
+    assert!(Sim::new(
+        a,
+        SimOptions {
+            hold_beyond: Some(-1.0),
+            ..SimOptions::default()
+        }
+    )
+    .is_err());
+}

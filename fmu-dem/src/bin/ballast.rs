@@ -142,6 +142,18 @@ enum Command {
         #[arg(long, default_value_t = 0.01)]
         duration: f64,
     },
+    /// What holding the far shoulders fixed (`hold_beyond`) saves and costs: one ACELA rail-seat
+    /// pulse (+ 20 ms) for each distance, against the run with every particle moving.
+    Hold {
+        #[arg(long)]
+        assembly: PathBuf,
+        /// Distances beyond the tie ends (m, comma separated).
+        #[arg(long, value_delimiter = ',', default_value = "0.3,0.2,0.1,0.05,0")]
+        beyond: Vec<f64>,
+        /// Repetitions of each run (the fastest wall time is reported).
+        #[arg(long, default_value_t = 2)]
+        repeat: usize,
+    },
 }
 
 fn main() -> Result<()> {
@@ -332,6 +344,11 @@ fn main() -> Result<()> {
             print_fit(&r, &svg);
         }
         Command::Bench { assembly, duration } => bench(&assembly, duration)?,
+        Command::Hold {
+            assembly,
+            beyond,
+            repeat,
+        } => hold(&assembly, &beyond, repeat.max(1))?,
     }
     Ok(())
 }
@@ -418,5 +435,80 @@ fn bench(path: &std::path::Path, duration: f64) -> Result<()> {
         passage * per_second[1],
         passage * 5.0 * (per_second[1] + save_restore / 0.01)
     );
+    Ok(())
+}
+
+/// One ACELA pulse (+ 20 ms) with `hold_beyond`: (fastest wall time of `repeat` runs, u_tie and
+/// F_ballast every 1 ms).
+fn pulse_run(
+    a: &Arc<Assembly>,
+    hold_beyond: Option<f64>,
+    repeat: usize,
+) -> Result<(f64, Vec<f64>, Vec<f64>)> {
+    let pulse = LoadPulse::acela(&a.spec.geometry);
+    let h = 1e-3;
+    let n = ((pulse.duration + 0.02) / h).round() as usize;
+    let mut best = f64::INFINITY;
+    let (mut u, mut f) = (Vec::new(), Vec::new());
+    for _ in 0..repeat {
+        let mut s = Sim::new(
+            a.clone(),
+            SimOptions {
+                hold_beyond,
+                ..SimOptions::default()
+            },
+        )?;
+        u.clear();
+        f.clear();
+        let t0 = Instant::now();
+        for k in 0..n {
+            let t = k as f64 * h;
+            s.advance(h, pulse.force(t + 0.5 * h), 0.0)?;
+            u.push(s.tie_displacement());
+            f.push(s.ballast_force_per_seat());
+        }
+        best = best.min(t0.elapsed().as_secs_f64());
+    }
+    Ok((best, u, f))
+}
+
+fn hold(path: &std::path::Path, beyond: &[f64], repeat: usize) -> Result<()> {
+    let a = Arc::new(Assembly::read(path)?);
+    let g = a.spec.geometry;
+    println!(
+        "assembly {}: {} particles, tie ends at |x| = {:.3} m, box ends at {:.3} m; {} thread(s)",
+        path.display(),
+        a.particles.len(),
+        0.5 * g.tie_length,
+        0.5 * g.box_length,
+        rayon::current_num_threads()
+    );
+    let (wall0, u0, f0) = pulse_run(&a, None, repeat)?;
+    let peak = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let (pu, pf) = (peak(&u0), peak(&f0));
+    let rms = |v: &[f64], r: &[f64], scale: f64| {
+        (v.iter().zip(r).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / v.len() as f64).sqrt() / scale
+    };
+    println!(
+        "| hold_beyond (m) | held | wall (s) | speed-up | peak u_tie (mm) | peak u error | RMS u error | peak F error | RMS F error |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|");
+    println!(
+        "| none | 0 | {wall0:.2} | 1.00 | {:.4} | – | – | – | – |",
+        pu * 1e3
+    );
+    for &d in beyond {
+        let (wall, u, f) = pulse_run(&a, Some(d), repeat)?;
+        println!(
+            "| {d} | {} | {wall:.2} | {:.2} | {:.4} | {:+.2e} | {:.2e} | {:+.2e} | {:.2e} |",
+            dem_unit::sim::held_count(&a, d),
+            wall0 / wall,
+            peak(&u) * 1e3,
+            peak(&u) / pu - 1.0,
+            rms(&u, &u0, pu),
+            peak(&f) / pf - 1.0,
+            rms(&f, &f0, pf)
+        );
+    }
     Ok(())
 }
