@@ -58,6 +58,15 @@ fn energy_drift(dt: f64, time: f64, every: f64, seed: u64) -> (f64, f64, u64) {
     (worst, mean, samples * per_sample)
 }
 
+/// Least-squares slope of log(error) against log(dt) through `pts` = (ln dt, ln error).
+fn order(pts: &[(f64, f64)]) -> f64 {
+    let n = pts.len() as f64;
+    let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
+    let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
+    pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
+        / pts.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>()
+}
+
 #[test]
 fn undamped_frictionless_assembly_keeps_energy_within_bound_over_1e5_steps() {
     let (err, _, steps) = energy_drift(1e-5, 1.0, 1e-3, 3);
@@ -84,11 +93,7 @@ fn energy_error_shrinks_with_the_square_of_the_step() {
             (dt.ln(), e.ln())
         })
         .collect();
-    let n = pts.len() as f64;
-    let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
-    let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
-    let slope = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
-        / pts.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
+    let slope = order(&pts);
     println!("measured order {slope:.3}");
     assert!((1.8..2.2).contains(&slope), "measured order {slope}");
 }
@@ -134,11 +139,7 @@ fn passage_length_energy_error_shrinks_with_the_step() {
             (dt.ln(), e.ln())
         })
         .collect();
-    let n = pts.len() as f64;
-    let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
-    let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
-    let slope = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
-        / pts.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
+    let slope = order(&pts);
     println!("measured order over a passage {slope:.3}");
     assert!((1.8..2.2).contains(&slope), "measured order {slope}");
 }

@@ -83,18 +83,24 @@ fn outputs(s: &Sim, f: f64) -> [u64; 5] {
     ]
 }
 
+/// Saves `s`, steps 1 ms, restores in place (the FMU's fmi2SetFMUstate path) and steps again:
+/// the outputs must be the same bits. Returns the saved state and the outputs.
+fn assert_rollback_in_place(s: &mut Sim) -> (Sim, [u64; 5]) {
+    let saved = s.clone();
+    s.advance(1e-3, -1500.0, -1e5).unwrap();
+    let first = outputs(s, -1600.0);
+    s.clone_from(&saved);
+    s.advance(1e-3, -1500.0, -1e5).unwrap();
+    assert_eq!(outputs(s, -1600.0), first);
+    (saved, first)
+}
+
 #[test]
 fn rollback_restores_bit_for_bit() {
     let a = assembly();
     let mut s = Sim::new(a, SimOptions::default()).unwrap();
     s.advance(2e-3, -500.0, 0.0).unwrap();
-    let saved = s.clone();
-    s.advance(1e-3, -1500.0, -1e5).unwrap();
-    let first = outputs(&s, -1600.0);
-    // restore in place (the FMU's fmi2SetFMUstate path) and repeat
-    s.clone_from(&saved);
-    s.advance(1e-3, -1500.0, -1e5).unwrap();
-    assert_eq!(outputs(&s, -1600.0), first);
+    let (saved, first) = assert_rollback_in_place(&mut s);
     // through serialisation (fmi2SerializeFMUstate) and a rebuilt world
     let bytes = postcard::to_stdvec(&saved).unwrap();
     let mut r: Sim = postcard::from_bytes(&bytes).unwrap();
@@ -291,12 +297,7 @@ fn holding_the_far_shoulders_keeps_equilibrium_rollback_and_the_response() {
         s.tie_displacement()
     );
     // rollback bit for bit with held particles
-    let saved = s.clone();
-    s.advance(1e-3, -1500.0, -1e5).unwrap();
-    let first = outputs(&s, -1600.0);
-    s.clone_from(&saved);
-    s.advance(1e-3, -1500.0, -1e5).unwrap();
-    assert_eq!(outputs(&s, -1600.0), first);
+    assert_rollback_in_place(&mut s);
     // the response to an ACELA pulse: within 1 % of the all-moving run (measured 0.14 %; the
     // coupled DEM scene's own sensitivity floor is 0.24 %, docs/work-precision.md)
     let (all, part) = (pulse_peak(&a, None), pulse_peak(&a, Some(d)));
