@@ -200,6 +200,7 @@ pub fn calibrate(
             a.clone(),
             SimOptions {
                 normal_stiffness: Some(k),
+                hold_beyond: spec.cycle.hold_beyond,
                 ..SimOptions::default()
             },
         )?;

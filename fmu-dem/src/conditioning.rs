@@ -31,6 +31,10 @@ pub struct CycleSpec {
     pub max_rest: f64,
     /// Cundall local damping of the rest (−).
     pub local_damping: f64,
+    /// Far shoulders held fixed ([`SimOptions::hold_beyond`]); `None`: every particle moves.
+    /// Not for [`condition`]: the lists of a held world lack the pairs of two held particles
+    /// (and their histories), so its state cannot become an assembly's settled state.
+    pub hold_beyond: Option<f64>,
 }
 
 impl Default for CycleSpec {
@@ -41,6 +45,7 @@ impl Default for CycleSpec {
             min_rest: 0.02,
             max_rest: 0.3,
             local_damping: 0.7,
+            hold_beyond: None,
         }
     }
 }
@@ -127,6 +132,11 @@ pub fn condition(
             "conditioning amplitude {} N must be > 0",
             pulse.amplitude
         )));
+    }
+    if spec.hold_beyond.is_some() {
+        return Err(AssemblyError::Invalid(
+            "conditioning moves every particle (hold_beyond would drop the contacts between held particles from the written state)".into(),
+        ));
     }
     let t0 = Instant::now();
     let mut out = assembly.clone();

@@ -107,6 +107,9 @@ enum Command {
         pulses: usize,
         #[arg(long, default_value = "target/ballast/calibration")]
         out_dir: PathBuf,
+        /// Hold particles more than this (m) beyond the tie ends fixed (the unit's hold_beyond).
+        #[arg(long)]
+        hold_beyond: Option<f64>,
     },
     /// Replaces the rigid base by a base plate on a subgrade spring–dashpot and settles.
     Subgrade {
@@ -281,6 +284,7 @@ fn main() -> Result<()> {
             amplitude,
             pulses,
             out_dir,
+            hold_beyond,
         } => {
             let a = Arc::new(Assembly::read(&assembly)?);
             let ks: Vec<f64> = kn
@@ -298,6 +302,10 @@ fn main() -> Result<()> {
             eprintln!("{pulse:?}");
             let spec = calibration::RunSpec {
                 pulses,
+                cycle: conditioning::CycleSpec {
+                    hold_beyond,
+                    ..conditioning::CycleSpec::default()
+                },
                 ..calibration::RunSpec::default()
             };
             let t = Instant::now();
