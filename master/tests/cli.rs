@@ -121,7 +121,8 @@ fn resume_after_a_kill_reproduces_the_uninterrupted_run() {
 }
 
 #[test]
-/// Every scene in scenes/ (files starting with `_` are scratch and skipped).
+/// Every scene in scenes/ (files starting with `_` are scratch and skipped) parses, and passes
+/// `master check` where its FMUs and DEM assembly files exist.
 fn shipped_scenes_parse_and_check_when_their_fmus_exist() {
     let dir = common::workspace().join("scenes");
     let mut n = 0;
@@ -131,10 +132,29 @@ fn shipped_scenes_parse_and_check_when_their_fmus_exist() {
             .file_name()
             .is_some_and(|n| n.to_string_lossy().starts_with('_'));
         if path.extension().is_some_and(|e| e == "toml") && !scratch {
-            master::scene::Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+            let scene = master::scene::Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
             n += 1;
-            if common::track().is_some() {
+            // a DEM assembly that is built, not shipped (relative to the repository root, where
+            // the scenes are run from)
+            let missing: Vec<String> = scene
+                .units
+                .iter()
+                .filter_map(|u| {
+                    u.parameters
+                        .iter()
+                        .find(|(k, _)| k.get_ref() == "assembly")
+                        .and_then(|(_, v)| v.get_ref().as_str().map(str::to_string))
+                })
+                .filter(|a| !a.is_empty() && !common::workspace().join(a).is_file())
+                .collect();
+            if !missing.is_empty() {
+                eprintln!(
+                    "{}: parsed; `master check` not run (assembly {missing:?} not built)",
+                    path.display()
+                );
+            } else if common::track().is_some() {
                 let o = master()
+                    .current_dir(common::workspace())
                     .arg("check")
                     .arg(&path)
                     .env("TRACK_COSIM_FMU_DIR", common::fmu_dir())
