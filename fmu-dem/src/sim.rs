@@ -58,16 +58,27 @@ fn build_world(
 ) -> Result<World, AssemblyError> {
     let mut w = assembly.world_with(contact, time_step)?;
     if let Some(d) = hold_beyond {
+        let engine = |source| AssemblyError::Engine {
+            phase: "hold_beyond",
+            source,
+        };
         let limit = 0.5 * assembly.spec.geometry.tie_length + d;
-        for b in 0..assembly.particles.len() {
-            if w.position(b).x.abs() > limit {
-                w.set_motion(b, Motion::Fixed)
-                    .map_err(|source| AssemblyError::Engine {
-                        phase: "hold_beyond",
-                        source,
-                    })?;
-            }
+        let n = assembly.particles.len();
+        let held: Vec<bool> = (0..w.body_count())
+            .map(|b| b < n && w.position(b).x.abs() > limit)
+            .collect();
+        for b in (0..n).filter(|&b| held[b]) {
+            w.set_motion(b, Motion::Fixed).map_err(engine)?;
         }
+        // The settled state's lists still hold the pairs of two held stones and of held stones
+        // with walls, which the engine never lists between non-moving bodies (their reduced
+        // mass is infinite). Drop them, so that this state, and every state saved from it, is
+        // the one a list rebuild of this world gives.
+        let mut st = w.state().clone();
+        st.pairs
+            .retain(|p| !(held[p.i as usize] && held[p.j as usize]));
+        st.wall_pairs.retain(|p| !held[p.i as usize]);
+        w.restore(st).map_err(engine)?;
     }
     Ok(w)
 }

@@ -290,14 +290,25 @@ fn holding_the_far_shoulders_keeps_equilibrium_rollback_and_the_response() {
         },
     )
     .unwrap();
+    // a state saved at t = 0 rebuilds into a working world (the settled lists held pairs of two
+    // held stones, whose reduced mass is infinite: NaN forces before they were dropped)
+    let at0 = postcard::to_stdvec(&s).unwrap();
+    let mut r0: Sim = postcard::from_bytes(&at0).unwrap();
+    r0.ensure_built().unwrap();
+    r0.advance(1e-3, -1500.0, 0.0).unwrap();
     s.advance(5e-3, 0.0, 0.0).unwrap();
     assert!(
         s.tie_displacement().abs() < 1e-6,
         "unloaded tie moved {:.3e} m",
         s.tie_displacement()
     );
-    // rollback bit for bit with held particles
-    assert_rollback_in_place(&mut s);
+    // rollback bit for bit with held particles, in place and through a rebuilt world
+    let (saved, first) = assert_rollback_in_place(&mut s);
+    let bytes = postcard::to_stdvec(&saved).unwrap();
+    let mut r: Sim = postcard::from_bytes(&bytes).unwrap();
+    r.ensure_built().unwrap();
+    r.advance(1e-3, -1500.0, -1e5).unwrap();
+    assert_eq!(outputs(&r, -1600.0), first);
     // the response to an ACELA pulse: within 1 % of the all-moving run (measured 0.14 %; the
     // coupled DEM scene's own sensitivity floor is 0.24 %, docs/work-precision.md)
     let (all, part) = (pulse_peak(&a, None), pulse_peak(&a, Some(d)));
