@@ -58,6 +58,21 @@ fn energy_drift(dt: f64, time: f64, every: f64, seed: u64) -> (f64, f64, u64) {
     (worst, mean, samples * per_sample)
 }
 
+/// (ln dt, ln e) for each step, e the time-mean error over `time` (sampled every `every` s)
+/// averaged over three assemblies (seeds 1–3).
+fn mean_error_points(dts: &[f64], time: f64, every: f64) -> Vec<(f64, f64)> {
+    dts.iter()
+        .map(|&dt| {
+            let e = (1..=3)
+                .map(|seed| energy_drift(dt, time, every, seed).1)
+                .sum::<f64>()
+                / 3.0;
+            println!("dt {dt:.1e}, {time} s: time-mean energy error {e:.3e}");
+            (dt.ln(), e.ln())
+        })
+        .collect()
+}
+
 /// Least-squares slope of log(error) against log(dt) through `pts` = (ln dt, ln error).
 fn order(pts: &[(f64, f64)]) -> f64 {
     let n = pts.len() as f64;
@@ -82,17 +97,7 @@ fn energy_error_shrinks_with_the_square_of_the_step() {
     // within a step), so the measure is the time-mean error over 0.05 s averaged over three
     // assemblies; slope of log(error) against log(dt) by least squares over five steps.
     let dts = [4e-5, 2e-5, 1e-5, 5e-6, 2.5e-6];
-    let pts: Vec<(f64, f64)> = dts
-        .iter()
-        .map(|&dt| {
-            let e = (1..=3)
-                .map(|seed| energy_drift(dt, 0.05, 2e-4, seed).1)
-                .sum::<f64>()
-                / 3.0;
-            println!("dt {dt:.1e}: energy error {e:.3e}");
-            (dt.ln(), e.ln())
-        })
-        .collect();
+    let pts = mean_error_points(&dts, 0.05, 2e-4);
     let slope = order(&pts);
     println!("measured order {slope:.3}");
     assert!((1.8..2.2).contains(&slope), "measured order {slope}");
@@ -128,17 +133,7 @@ fn undamped_assembly_keeps_energy_within_bound_over_a_passage_length() {
 fn passage_length_energy_error_shrinks_with_the_step() {
     // The time-mean error over a whole passage, averaged over three assemblies, at three steps.
     let dts = [2e-5, 1e-5, 5e-6];
-    let pts: Vec<(f64, f64)> = dts
-        .iter()
-        .map(|&dt| {
-            let e = (1..=3)
-                .map(|seed| energy_drift(dt, PASSAGE, 1e-3, seed).1)
-                .sum::<f64>()
-                / 3.0;
-            println!("dt {dt:.1e}: passage time-mean energy error {e:.3e}");
-            (dt.ln(), e.ln())
-        })
-        .collect();
+    let pts = mean_error_points(&dts, PASSAGE, 1e-3);
     let slope = order(&pts);
     println!("measured order over a passage {slope:.3}");
     assert!((1.8..2.2).contains(&slope), "measured order {slope}");

@@ -62,11 +62,9 @@ fn build_world(
             phase: "hold_beyond",
             source,
         };
-        let limit = 0.5 * assembly.spec.geometry.tie_length + d;
-        let n = assembly.particles.len();
-        let held: Vec<bool> = (0..w.body_count())
-            .map(|b| b < n && w.position(b).x.abs() > limit)
-            .collect();
+        let mut held = held_particles(assembly, d);
+        let n = held.len();
+        held.resize(w.body_count(), false);
         for b in (0..n).filter(|&b| held[b]) {
             w.set_motion(b, Motion::Fixed).map_err(engine)?;
         }
@@ -83,13 +81,19 @@ fn build_world(
     Ok(w)
 }
 
-/// Particles of `assembly` that [`SimOptions::hold_beyond`] = `d` holds fixed.
-pub fn held_count(assembly: &Assembly, d: f64) -> usize {
+/// Which particles of `assembly` [`SimOptions::hold_beyond`] = `d` holds fixed: those whose
+/// settled centroid lies more than `d` beyond either tie end along the tie.
+pub fn held_particles(assembly: &Assembly, d: f64) -> Vec<bool> {
     let limit = 0.5 * assembly.spec.geometry.tie_length + d;
     assembly.state.position[..assembly.particles.len()]
         .iter()
-        .filter(|x| x.x.abs() > limit)
-        .count()
+        .map(|x| x.x.abs() > limit)
+        .collect()
+}
+
+/// Number of particles [`held_particles`] holds.
+pub fn held_count(assembly: &Assembly, d: f64) -> usize {
+    held_particles(assembly, d).iter().filter(|&&h| h).count()
 }
 
 /// The crosstie–ballast simulation.

@@ -95,18 +95,23 @@ fn assert_rollback_in_place(s: &mut Sim) -> (Sim, [u64; 5]) {
     (saved, first)
 }
 
+/// Restores `saved` through serialisation (fmi2SerializeFMUstate) into a rebuilt world and steps
+/// as [`assert_rollback_in_place`] did: the outputs must be `first`, bit for bit.
+fn assert_rollback_rebuilt(saved: &Sim, first: [u64; 5]) {
+    let bytes = postcard::to_stdvec(saved).unwrap();
+    let mut r: Sim = postcard::from_bytes(&bytes).unwrap();
+    r.ensure_built().unwrap();
+    r.advance(1e-3, -1500.0, -1e5).unwrap();
+    assert_eq!(outputs(&r, -1600.0), first);
+}
+
 #[test]
 fn rollback_restores_bit_for_bit() {
     let a = assembly();
     let mut s = Sim::new(a, SimOptions::default()).unwrap();
     s.advance(2e-3, -500.0, 0.0).unwrap();
     let (saved, first) = assert_rollback_in_place(&mut s);
-    // through serialisation (fmi2SerializeFMUstate) and a rebuilt world
-    let bytes = postcard::to_stdvec(&saved).unwrap();
-    let mut r: Sim = postcard::from_bytes(&bytes).unwrap();
-    r.ensure_built().unwrap();
-    r.advance(1e-3, -1500.0, -1e5).unwrap();
-    assert_eq!(outputs(&r, -1600.0), first);
+    assert_rollback_rebuilt(&saved, first);
 }
 
 #[test]
@@ -304,11 +309,7 @@ fn holding_the_far_shoulders_keeps_equilibrium_rollback_and_the_response() {
     );
     // rollback bit for bit with held particles, in place and through a rebuilt world
     let (saved, first) = assert_rollback_in_place(&mut s);
-    let bytes = postcard::to_stdvec(&saved).unwrap();
-    let mut r: Sim = postcard::from_bytes(&bytes).unwrap();
-    r.ensure_built().unwrap();
-    r.advance(1e-3, -1500.0, -1e5).unwrap();
-    assert_eq!(outputs(&r, -1600.0), first);
+    assert_rollback_rebuilt(&saved, first);
     // the response to an ACELA pulse: within 1 % of the all-moving run (measured 0.14 %; the
     // coupled DEM scene's own sensitivity floor is 0.24 %, docs/work-precision.md)
     let (all, part) = (pulse_peak(&a, None), pulse_peak(&a, Some(d)));
