@@ -481,6 +481,9 @@ fn pulse_run(
 }
 
 fn hold(path: &std::path::Path, beyond: &[f64], repeat: usize) -> Result<()> {
+    if let Some(d) = beyond.iter().find(|d| !(**d >= 0.0 && d.is_finite())) {
+        bail!("--beyond: {d} is not a distance >= 0 (m)");
+    }
     let a = Arc::new(Assembly::read(path)?);
     let g = a.spec.geometry;
     println!(
