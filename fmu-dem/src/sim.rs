@@ -46,6 +46,55 @@ pub struct SimOptions {
     /// barely reaches, then cost only their contacts with moving particles. `None`: all move.
     #[serde(default)]
     pub hold_beyond: Option<f64>,
+    /// Subgrade spring stiffness k_f override (N/m) for an assembly on a base plate; `None`
+    /// keeps the assembly's. See [`subgrade_of`].
+    #[serde(default)]
+    pub subgrade_stiffness: Option<f64>,
+    /// Subgrade dashpot c_f override (N·s/m); `None` keeps the assembly's.
+    #[serde(default)]
+    pub subgrade_damping: Option<f64>,
+}
+
+/// The base plate of `assembly` and its spring–dashpot with the overrides of `options`: a
+/// changed k_f or c_f acts about the settled state (the spring force at t = 0 is kept), so the
+/// assembly stays in equilibrium. Refuses overrides on a rigid base and values out of range.
+pub fn subgrade_of(
+    assembly: &Assembly,
+    options: &SimOptions,
+) -> Result<Option<(usize, Subgrade)>, AssemblyError> {
+    let (k, c) = (options.subgrade_stiffness, options.subgrade_damping);
+    let Some((p, mut sg)) = assembly.plate().zip(assembly.subgrade) else {
+        if k.is_some() || c.is_some() {
+            return Err(AssemblyError::Invalid(
+                "subgrade_stiffness/subgrade_damping given, but the assembly has a rigid base: \
+                 convert it first with `ballast subgrade <file> --kf .. --cf .. --out <file>`"
+                    .into(),
+            ));
+        }
+        return Ok(None);
+    };
+    if let Some(k) = k {
+        if !(k > 0.0 && k.is_finite()) {
+            return Err(AssemblyError::Invalid(format!(
+                "subgrade_stiffness = {k} N/m must be > 0"
+            )));
+        }
+    }
+    if let Some(c) = c {
+        if !(c >= 0.0 && c.is_finite()) {
+            return Err(AssemblyError::Invalid(format!(
+                "subgrade_damping = {c} N·s/m must be >= 0"
+            )));
+        }
+    }
+    if k.is_some() || c.is_some() {
+        let z0 = assembly.state.position[p].z;
+        sg.preload = sg.force(z0, 0.0);
+        sg.rest_height = z0;
+        sg.stiffness = k.unwrap_or(sg.stiffness);
+        sg.damping = c.unwrap_or(sg.damping);
+    }
+    Ok(Some((p, sg)))
 }
 
 /// The engine world of `assembly` in its settled state, with the particles beyond `hold_beyond`
@@ -139,6 +188,7 @@ impl Sim {
                 )));
             }
         }
+        let plate = subgrade_of(&assembly, &options)?;
         let world = build_world(&assembly, contact, time_step, options.hold_beyond)?;
         let g = assembly.spec.geometry;
         let seats = [
@@ -173,7 +223,7 @@ impl Sim {
             seat_z0: 0.0,
             reaction0: 0.0,
             probes,
-            plate: assembly.plate().zip(assembly.subgrade),
+            plate,
             assembly,
             retries: 0,
         };
@@ -388,6 +438,18 @@ impl Sim {
     /// Height of the base plate's centroid (m), with a subgrade.
     pub fn plate_height(&self) -> Option<f64> {
         self.plate.map(|(p, _)| self.world_ref().position(p).z)
+    }
+
+    /// Vertical displacement of the base plate from the settled state (m, up positive), with a
+    /// subgrade.
+    pub fn plate_displacement(&self) -> Option<f64> {
+        self.plate
+            .map(|(p, _)| self.world_ref().position(p).z - self.assembly.state.position[p].z)
+    }
+
+    /// The subgrade spring–dashpot in use (with the overrides applied), if any.
+    pub fn subgrade(&self) -> Option<Subgrade> {
+        self.plate.map(|(_, sg)| sg)
     }
 
     /// Vertical force of the subgrade spring–dashpot on the plate (N, up positive).
@@ -726,7 +788,7 @@ impl Serialize for Sim {
 impl<'de> Deserialize<'de> for Sim {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let x = SimData::deserialize(d)?;
-        let plate = x.assembly.plate().zip(x.assembly.subgrade);
+        let plate = subgrade_of(&x.assembly, &x.options).map_err(serde::de::Error::custom)?;
         Ok(Sim {
             assembly: Arc::new(x.assembly),
             options: x.options,

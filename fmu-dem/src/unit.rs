@@ -21,6 +21,8 @@ pub mod vr {
     pub const VTK_TIMES: u32 = 8;
     pub const OUTPUT_DIR: u32 = 9;
     pub const HOLD_BEYOND: u32 = 11;
+    pub const SUBGRADE_STIFFNESS: u32 = 12;
+    pub const SUBGRADE_DAMPING: u32 = 13;
     pub const F_SEAT: u32 = 10;
     pub const U_TIE: u32 = 20;
     pub const V_TIE: u32 = 21;
@@ -30,6 +32,8 @@ pub mod vr {
     pub const A_PARTICLE_1: u32 = 25;
     pub const A_PARTICLE_2: u32 = 26;
     pub const PARTICLES: u32 = 27;
+    pub const U_PLATE: u32 = 28;
+    pub const F_SUBGRADE: u32 = 29;
 }
 
 /// File name of the default assembly in the FMU's `resources/` folder.
@@ -65,6 +69,11 @@ pub const VARIABLES: &[Variable] = &[
     Variable::parameter("hold_beyond", vr::HOLD_BEYOND, -1.0, "m").describe(
         "particles more than this beyond the tie ends (along the tie) are held fixed; < 0 = none",
     ),
+    Variable::parameter("subgrade_stiffness", vr::SUBGRADE_STIFFNESS, -1.0, "N/m").describe(
+        "k_f of an assembly on a base plate, about its settled state; < 0 = the assembly's",
+    ),
+    Variable::parameter("subgrade_damping", vr::SUBGRADE_DAMPING, -1.0, "N.s/m")
+        .describe("c_f of an assembly on a base plate; < 0 = the assembly's"),
     Variable::input("F_seat", vr::F_SEAT, 0.0, "N").describe(
         "force on the crosstie at each rail seat (both seats, x = +-rail_seat), up positive",
     ),
@@ -83,6 +92,11 @@ pub const VARIABLES: &[Variable] = &[
     Variable::output("a_particle_2", vr::A_PARTICLE_2, "m/s2", &[])
         .describe("vertical acceleration of probe particle 2"),
     Variable::output("particles", vr::PARTICLES, "1", &[]).describe("number of ballast particles"),
+    Variable::output("u_plate", vr::U_PLATE, "m", &[])
+        .describe("base-plate displacement from the settled state, up positive; 0 on a rigid base"),
+    Variable::output("F_subgrade", vr::F_SUBGRADE, "N", &[]).describe(
+        "total subgrade spring-dashpot force on the base plate, up positive; 0 on a rigid base",
+    ),
 ];
 
 /// Parameters as set through FMI.
@@ -92,6 +106,7 @@ struct Params {
     k_n: f64,
     time_step: f64,
     hold_beyond: f64,
+    subgrade: [f64; 2],
     probes: [i32; 2],
     fabric_times: String,
     fabric_region: String,
@@ -214,6 +229,7 @@ impl CoSimModel for DemUnit {
                 k_n: 0.0,
                 time_step: 0.0,
                 hold_beyond: -1.0,
+                subgrade: [-1.0, -1.0],
                 probes: [-1, -1],
                 fabric_times: String::new(),
                 fabric_region: String::new(),
@@ -232,6 +248,8 @@ impl CoSimModel for DemUnit {
             vr::K_N => self.params.k_n,
             vr::TIME_STEP => self.params.time_step,
             vr::HOLD_BEYOND => self.params.hold_beyond,
+            vr::SUBGRADE_STIFFNESS => self.params.subgrade[0],
+            vr::SUBGRADE_DAMPING => self.params.subgrade[1],
             vr::F_SEAT => self.f_seat,
             _ => {
                 let f = self.f_seat;
@@ -245,6 +263,8 @@ impl CoSimModel for DemUnit {
                     vr::A_PARTICLE_1 => s.particle_acceleration(0),
                     vr::A_PARTICLE_2 => s.particle_acceleration(1),
                     vr::PARTICLES => s.assembly().particles.len() as f64,
+                    vr::U_PLATE => s.plate_displacement().unwrap_or(0.0),
+                    vr::F_SUBGRADE => s.subgrade_force().unwrap_or(0.0),
                     _ => unreachable!("value reference {r} checked by the FMI layer"),
                 }
             }
@@ -256,6 +276,8 @@ impl CoSimModel for DemUnit {
             vr::K_N => self.params.k_n = value,
             vr::TIME_STEP => self.params.time_step = value,
             vr::HOLD_BEYOND => self.params.hold_beyond = value,
+            vr::SUBGRADE_STIFFNESS => self.params.subgrade[0] = value,
+            vr::SUBGRADE_DAMPING => self.params.subgrade[1] = value,
             vr::F_SEAT => self.f_seat = value,
             _ => unreachable!("value reference {r} checked by the FMI layer"),
         }
@@ -357,6 +379,8 @@ impl CoSimModel for DemUnit {
             vtk_times: parse_times("vtk_times", &self.params.vtk_times)?,
             output_dir: self.params.output_dir.clone(),
             hold_beyond: (self.params.hold_beyond >= 0.0).then_some(self.params.hold_beyond),
+            subgrade_stiffness: (self.params.subgrade[0] >= 0.0).then_some(self.params.subgrade[0]),
+            subgrade_damping: (self.params.subgrade[1] >= 0.0).then_some(self.params.subgrade[1]),
         };
         let sim = Sim::new(Arc::new(assembly), options)
             .map_err(|e| ModelError::refused(format!("{}: {e}", path.display())))?;

@@ -1,10 +1,15 @@
 //! The base plate on a subgrade spring–dashpot (`Assembly::with_subgrade`), on the shipped small
 //! assembly: the plate starts in equilibrium, a static rail-seat load is carried by the spring and
 //! (through wall friction) the rigid side walls, the plate settles by the spring's share / k_f,
-//! and rollback stays exact.
+//! and rollback stays exact; k_f and c_f overrides act about the settled state and reach the FMI
+//! variables.
 
 use dem_unit::assembly::Assembly;
 use dem_unit::sim::{Sim, SimOptions};
+use dem_unit::unit::vr;
+use dem_unit::DemUnit;
+use fmi::{CoSimModel, InputSlopes, Log};
+use std::sync::OnceLock;
 
 /// Upward force of the rigid walls on the ballast (N): minus the vertical force on the walls.
 fn wall_support(s: &mut Sim) -> f64 {
@@ -23,16 +28,31 @@ use std::sync::Arc;
 const K_F: f64 = 2e7;
 const C_F: f64 = 2e4;
 
+fn shipped() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("resources/default.bin")
+}
+
+/// The shipped assembly on a 0.05 m granite plate on (K_F, C_F), converted once per test binary.
+fn converted() -> Arc<Assembly> {
+    static B: OnceLock<Arc<Assembly>> = OnceLock::new();
+    B.get_or_init(|| {
+        let a = Assembly::read(&shipped()).unwrap();
+        let g = a.spec.geometry;
+        let mass = 2650.0 * g.box_length * g.box_width * 0.05;
+        Arc::new(
+            a.with_subgrade(K_F, C_F, mass, 0.05, |s| println!("{s}"))
+                .unwrap(),
+        )
+    })
+    .clone()
+}
+
 #[test]
 fn subgrade_spring_carries_the_static_load_and_rollback_is_exact() {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("resources/default.bin");
-    let a = Assembly::read(&p).unwrap();
+    let a = Assembly::read(&shipped()).unwrap();
     let g = a.spec.geometry;
     let mass = 2650.0 * g.box_length * g.box_width * 0.05;
-    let b = Arc::new(
-        a.with_subgrade(K_F, C_F, mass, 0.05, |s| println!("{s}"))
-            .unwrap(),
-    );
+    let b = converted();
     let sg = b.subgrade.unwrap();
     assert_eq!(b.plate(), Some(b.particles.len() + 1));
     assert_eq!(b.walls.len(), a.walls.len() - 1, "base wall removed");
@@ -96,4 +116,109 @@ fn subgrade_spring_carries_the_static_load_and_rollback_is_exact() {
         r.tie_displacement().to_bits(),
         q.tie_displacement().to_bits()
     );
+}
+
+#[test]
+fn subgrade_overrides_act_about_the_settled_state_and_reach_the_fmi_outputs() {
+    let b = converted();
+    let stiff = SimOptions {
+        subgrade_stiffness: Some(2.0 * K_F),
+        ..SimOptions::default()
+    };
+    let mut s1 = Sim::new(b.clone(), SimOptions::default()).unwrap();
+    let mut s2 = Sim::new(b.clone(), stiff.clone()).unwrap();
+    let sg2 = s2.subgrade().unwrap();
+    assert_eq!((sg2.stiffness, sg2.damping), (2.0 * K_F, C_F));
+    // the override keeps the settled spring force: equilibrium at t = 0 is unchanged (the
+    // dashpot acts on the plate's residual velocity at rest, so it is kept here)
+    let (f1, f2) = (s1.subgrade_force().unwrap(), s2.subgrade_force().unwrap());
+    assert!(
+        (f2 / f1 - 1.0).abs() < 1e-12,
+        "spring at t = 0: {f2} N vs {f1} N"
+    );
+    assert_eq!(s2.plate_displacement(), Some(0.0));
+    // static load: twice the stiffness, half the plate settlement for the spring's share
+    let f = -2000.0;
+    s1.settle_under(f, 0.06, 0.7).unwrap();
+    s2.settle_under(f, 0.06, 0.7).unwrap();
+    let (dz1, dz2) = (
+        s1.plate_displacement().unwrap(),
+        s2.plate_displacement().unwrap(),
+    );
+    let (df1, df2) = (
+        s1.subgrade_force().unwrap() - f1,
+        s2.subgrade_force().unwrap() - f2,
+    );
+    println!(
+        "k_f {K_F:.1e}: plate {dz1:.4e} m, spring +{df1:.1} N; k_f {:.1e}: plate {dz2:.4e} m, spring +{df2:.1} N",
+        2.0 * K_F
+    );
+    assert!((-dz2 * 2.0 * K_F / df2 - 1.0).abs() < 0.01, "plate {dz2} m");
+    assert!(
+        (dz2 / dz1 - 0.5).abs() < 0.05,
+        "doubling k_f: plate settlement ratio {}",
+        dz2 / dz1
+    );
+    // a serialized state keeps the overrides
+    let bytes = postcard::to_allocvec(&s2).unwrap();
+    let back: Sim = postcard::from_bytes(&bytes).unwrap();
+    assert_eq!(back.subgrade(), s2.subgrade());
+
+    // through the FMI variables: the same options give the same numbers, bit for bit
+    let path = std::env::temp_dir().join(format!("subgrade-{}.bin", std::process::id()));
+    b.write(&path).unwrap();
+    let mut u = DemUnit::new(None).unwrap();
+    u.set_string(vr::ASSEMBLY, path.to_str().unwrap()).unwrap();
+    u.set_real(vr::SUBGRADE_STIFFNESS, 2.0 * K_F).unwrap();
+    u.set_real(vr::SUBGRADE_DAMPING, 0.5 * C_F).unwrap();
+    u.exit_initialization(0.0, &mut Log::default()).unwrap();
+    std::fs::remove_file(&path).unwrap();
+    assert_eq!(u.get_real(vr::U_PLATE).unwrap(), 0.0);
+    u.set_real(vr::F_SEAT, f).unwrap();
+    u.do_step(0.0, 2e-3, &InputSlopes::default(), &mut Log::default())
+        .unwrap();
+    let both = SimOptions {
+        subgrade_damping: Some(0.5 * C_F),
+        ..stiff
+    };
+    let mut s3 = Sim::new(b.clone(), both).unwrap();
+    s3.advance(2e-3, f, 0.0).unwrap();
+    let up = u.get_real(vr::U_PLATE).unwrap();
+    assert!(up < 0.0, "the plate goes down under the load: {up} m");
+    assert_eq!(up.to_bits(), s3.plate_displacement().unwrap().to_bits());
+    assert_eq!(
+        u.get_real(vr::F_SUBGRADE).unwrap().to_bits(),
+        s3.subgrade_force().unwrap().to_bits()
+    );
+
+    // a rigid base: both outputs are 0, and an override is refused with what to do
+    let mut r = DemUnit::new(None).unwrap();
+    r.set_string(vr::ASSEMBLY, shipped().to_str().unwrap())
+        .unwrap();
+    r.exit_initialization(0.0, &mut Log::default()).unwrap();
+    assert_eq!(r.get_real(vr::U_PLATE).unwrap(), 0.0);
+    assert_eq!(r.get_real(vr::F_SUBGRADE).unwrap(), 0.0);
+    let mut r = DemUnit::new(None).unwrap();
+    r.set_string(vr::ASSEMBLY, shipped().to_str().unwrap())
+        .unwrap();
+    r.set_real(vr::SUBGRADE_STIFFNESS, K_F).unwrap();
+    let e = r
+        .exit_initialization(0.0, &mut Log::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("rigid base") && e.contains("ballast subgrade"),
+        "{e}"
+    );
+    // and a zero stiffness on a plate is refused
+    b.write(&path).unwrap();
+    let mut z = DemUnit::new(None).unwrap();
+    z.set_string(vr::ASSEMBLY, path.to_str().unwrap()).unwrap();
+    z.set_real(vr::SUBGRADE_STIFFNESS, 0.0).unwrap();
+    let e = z
+        .exit_initialization(0.0, &mut Log::default())
+        .unwrap_err()
+        .to_string();
+    std::fs::remove_file(&path).unwrap();
+    assert!(e.contains("subgrade_stiffness = 0"), "{e}");
 }
