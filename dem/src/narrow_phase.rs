@@ -334,14 +334,20 @@ impl Bits {
 /// `MAX_VERTICES` = 64 vertices). Derived from the shape, kept outside every saved type: a face
 /// (edge) lies within the band of the local search when its mask is inside the band's vertex
 /// mask, one integer test instead of a walk over its loop.
+///
+/// It also holds what the exhaustive search prunes with: the radius of the largest sphere about
+/// the centroid inside the shape, and per edge `1/cos(θ/2)` of the angle θ between its two face
+/// normals (a unit vector on the edge's Gauss arc is `αu + βv` with `1 ≤ α + β ≤ 1/cos(θ/2)`).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Topology {
     face_mask: Vec<u64>,
     edge_mask: Vec<u64>,
+    inradius: f64,
+    arc_scale: Vec<f64>,
 }
 
 impl Topology {
-    /// Masks of `poly`.
+    /// Masks and pruning data of `poly`.
     pub fn of(poly: &ConvexPolyhedron) -> Self {
         let face_mask = (0..poly.faces.len())
             .map(|f| poly.face_loop(f).iter().fold(0u64, |m, &v| m | 1 << v))
@@ -351,10 +357,46 @@ impl Topology {
             .iter()
             .map(|e| (1u64 << e.a) | (1u64 << e.b))
             .collect();
+        let inradius = poly
+            .faces
+            .iter()
+            .map(|f| f.offset)
+            .fold(f64::INFINITY, f64::min)
+            .max(0.0);
+        let arc_scale = poly
+            .edges
+            .iter()
+            .map(|e| {
+                let c = poly.faces[e.face_left as usize]
+                    .normal
+                    .dot(poly.faces[e.face_right as usize].normal);
+                let half = (0.5 * (1.0 + c)).max(0.0).sqrt();
+                // a nearly flat-folded edge (θ → π) bounds nothing: never pruned
+                if half > 1e-3 {
+                    1.0 / half
+                } else {
+                    f64::INFINITY
+                }
+            })
+            .collect();
         Topology {
             face_mask,
             edge_mask,
+            inradius,
+            arc_scale,
         }
+    }
+}
+
+/// Upper bound of `n·c` over the unit vectors `n` on the Gauss arc from `u` to `v` (unit, the
+/// arc shorter than π), `scale = 1/cos(θ/2)`: with `n = αu + βv`, `1 ≤ α + β ≤ scale`.
+#[inline]
+fn arc_max_dot(u: Vec3, v: Vec3, c: Vec3, scale: f64) -> f64 {
+    let m = u.dot(c).max(v.dot(c));
+    if m <= 0.0 {
+        m
+    } else {
+        m * scale
     }
 }
 
@@ -667,10 +709,10 @@ pub fn polyhedron_polyhedron_with(
                 || !is_local_minimum(a, pa, b, pb, &best))
         {
             best = Best::new();
-            full_search(a, pa, &mut fa, b, pb, &mut fb, &mut best);
+            full_search(a, ta, pa, &mut fa, b, tb, pb, &mut fb, &mut best, true);
         }
     } else {
-        full_search(a, pa, &mut fa, b, pb, &mut fb, &mut best);
+        full_search(a, ta, pa, &mut fa, b, tb, pb, &mut fb, &mut best, true);
     }
     if best.feature == Feature::None {
         // no valid axis (should not happen for closed convex shapes): keep the centre line
@@ -818,15 +860,26 @@ fn face_is_local_minimum(
     true
 }
 
+/// Exhaustive search: every face of A and B, then the edge pairs whose Gauss arcs cross.
+///
+/// Edges are pruned first with a lower bound of the support overlap: for any axis `n` (A → B),
+/// `δ(n) = h_A(n) + h_B(−n) − n·c ≥ r_A + r_B − n·c` with `c = x_B − x_A` and `r` the inradii
+/// about the centroids. An edge pair's axis lies on both edges' Gauss arcs, so when the bound
+/// over an edge's arc ([`arc_max_dot`]) exceeds the best face overlap found, no pair with that
+/// edge can be the minimum, and it is skipped. The result is the same as without pruning
+/// (`prune = false`, kept for the test that says so).
 #[allow(clippy::too_many_arguments)]
 fn full_search(
     a: &ConvexPolyhedron,
+    ta: &Topology,
     pa: &Pose,
     fa: &mut FaceNormals,
     b: &ConvexPolyhedron,
+    tb: &Topology,
     pb: &Pose,
     fb: &mut FaceNormals,
     best: &mut Best,
+    prune: bool,
 ) {
     for f in 0..a.faces.len() {
         let n = fa.get(f);
@@ -838,31 +891,53 @@ fn full_search(
         let (d, n) = face_b_overlap(a, pa, b, pb, g, n);
         best.offer(d, n, Feature::FaceB(g as u16));
     }
-    // Gauss-map arcs of B's edges (negated normals) once; the Minkowski-face test of every
-    // edge pair is then four dot products (same arithmetic as `edge_pair_overlap`).
-    let nb = b.edges.len();
+    // An edge survives when the largest n·c over its arc reaches `keep`: below it, its pairs'
+    // overlaps exceed the best face overlap (with a margin for round-off in the bound).
+    let c = pb.x - pa.x;
+    let margin = 1e-9 * (a.bounding_radius * pa.s + b.bounding_radius * pb.s);
+    let keep = if prune {
+        ta.inradius * pa.s + tb.inradius * pb.s - best.overlap - margin
+    } else {
+        f64::NEG_INFINITY
+    };
+    // Gauss-map arcs of B's surviving edges (negated normals) once; the Minkowski-face test of
+    // every edge pair is then four dot products (same arithmetic as `edge_pair_overlap`).
     let mut arc_c = [Vec3::ZERO; 3 * MAX_VERTICES];
     let mut arc_d = [Vec3::ZERO; 3 * MAX_VERTICES];
     let mut arc_dxc = [Vec3::ZERO; 3 * MAX_VERTICES];
+    let mut arc_e = [0u16; 3 * MAX_VERTICES];
+    let mut nb = 0;
     for (k, e2) in b.edges.iter().enumerate() {
-        let c = -fb.get(e2.face_left as usize);
-        let d = -fb.get(e2.face_right as usize);
-        arc_c[k] = c;
-        arc_d[k] = d;
-        arc_dxc[k] = d.cross(c);
+        let cn = -fb.get(e2.face_left as usize);
+        let dn = -fb.get(e2.face_right as usize);
+        if arc_max_dot(cn, dn, c, tb.arc_scale[k]) < keep {
+            continue;
+        }
+        arc_c[nb] = cn;
+        arc_d[nb] = dn;
+        arc_dxc[nb] = dn.cross(cn);
+        arc_e[nb] = k as u16;
+        nb += 1;
+    }
+    if nb == 0 {
+        return;
     }
     for (ea, e1) in a.edges.iter().enumerate() {
         let an1 = fa.get(e1.face_left as usize);
         let an2 = fa.get(e1.face_right as usize);
+        if arc_max_dot(an1, an2, c, ta.arc_scale[ea]) < keep {
+            continue;
+        }
         let bxa = an2.cross(an1);
-        for eb in 0..nb {
-            let cba = arc_c[eb].dot(bxa);
-            let dba = arc_d[eb].dot(bxa);
-            let adc = an1.dot(arc_dxc[eb]);
-            let bdc = an2.dot(arc_dxc[eb]);
+        for k in 0..nb {
+            let cba = arc_c[k].dot(bxa);
+            let dba = arc_d[k].dot(bxa);
+            let adc = an1.dot(arc_dxc[k]);
+            let bdc = an2.dot(arc_dxc[k]);
             if !(cba * dba < 0.0 && adc * bdc < 0.0 && cba * bdc > 0.0) {
                 continue;
             }
+            let eb = arc_e[k] as usize;
             if let Some((d, n)) = edge_axis(a, pa, b, pb, ea, eb) {
                 best.offer(d, n, Feature::Edges(ea as u16, eb as u16));
             }
@@ -1222,5 +1297,50 @@ mod tests {
         assert!(polyhedron_polyhedron(&c, &pa, &c, &pb, &mut cache).is_none());
         let n = cache.normal;
         assert!(support_max(&c, &pa, n) < support_min(&c, &pb, n));
+    }
+
+    #[test]
+    fn pruned_exhaustive_search_gives_the_unpruned_result() {
+        use crate::pour::{random_angular_shape, Rng};
+        let mut rng = Rng::new(7);
+        let shapes: Vec<ConvexPolyhedron> = (0..6)
+            .map(|_| random_angular_shape(&mut rng, 14).unwrap())
+            .collect();
+        let tops: Vec<Topology> = shapes.iter().map(Topology::of).collect();
+        let (mut touching, mut edges) = (0, 0);
+        for k in 0..3000 {
+            let (i, j) = (k % 6, (k / 6) % 6);
+            let (a, b) = (&shapes[i], &shapes[j]);
+            let pa = Pose {
+                x: Vec3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), 0.0),
+                r: rng.rotation().to_matrix(),
+                s: rng.range(0.5, 1.5),
+            };
+            let reach = a.bounding_radius * pa.s;
+            let sb = rng.range(0.5, 1.5);
+            let d = rng.range(0.3, 1.05) * (reach + b.bounding_radius * sb);
+            let pb = Pose {
+                x: pa.x + rng.unit_vector() * d,
+                r: rng.rotation().to_matrix(),
+                s: sb,
+            };
+            let run = |prune| {
+                let mut best = Best::new();
+                let (mut fa, mut fb) = (FaceNormals::new(a, &pa), FaceNormals::new(b, &pb));
+                full_search(
+                    a, &tops[i], &pa, &mut fa, b, &tops[j], &pb, &mut fb, &mut best, prune,
+                );
+                best
+            };
+            let (p, q) = (run(true), run(false));
+            assert_eq!(p.overlap.to_bits(), q.overlap.to_bits(), "pair {k}");
+            assert_eq!(p.normal, q.normal, "pair {k}");
+            assert_eq!(p.feature, q.feature, "pair {k}");
+            touching += (q.overlap > 0.0) as usize;
+            edges += matches!(q.feature, Feature::Edges(..)) as usize;
+        }
+        // the sample covers touching and separated pairs, edge and face minima
+        assert!(touching > 500 && touching < 2500, "{touching} touching");
+        assert!(edges > 100, "{edges} edge-edge minima");
     }
 }
