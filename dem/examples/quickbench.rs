@@ -82,7 +82,7 @@ fn main() {
 /// `w` with its bodies added in another order (walls, shapes, poses, velocities kept; contact
 /// histories start afresh).
 fn renumbered(w: &World, order: &str) -> World {
-    let mut v = World::new(w.config().clone(), w.contact_table().clone()).unwrap();
+    let mut v = World::new(*w.config(), w.contact_table().clone()).unwrap();
     for s in w.shapes() {
         v.add_shape(s.clone());
     }
