@@ -1351,6 +1351,11 @@ impl World {
                 .zip(apart_until.iter_mut())
             {
                 let (i, j) = (p.i as usize, p.j as usize);
+                // a pair known to stay apart (finite only for polyhedron pairs, whose history
+                // was released when the gap was recorded): nothing else is read
+                if ctx.motion[i] + ctx.motion[j] < *until {
+                    continue;
+                }
                 if !ctx.hot[i].poly && !ctx.hot[j].poly {
                     if let Some(o) = ctx.sphere_pair(i, j, &mut p.history, dt_shear) {
                         o.scatter(i, j, contact_force, contact_torque);
@@ -1391,6 +1396,10 @@ impl World {
                 .with_min_len(PAR_MIN_LEN)
                 .for_each(|((p, out), until)| {
                     let (i, j) = (p.i as usize, p.j as usize);
+                    if ctx.motion[i] + ctx.motion[j] < *until {
+                        *out = PairOut::default();
+                        return;
+                    }
                     if !ctx.hot[i].poly && !ctx.hot[j].poly {
                         *out = ctx
                             .sphere_pair(i, j, &mut p.history, dt_shear)
