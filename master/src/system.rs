@@ -8,7 +8,7 @@ use crate::fmu::{closest, Fmu, Instance, VariableInfo};
 use crate::scene::{self, Scene, SchemeKind};
 use fmi::{Causality, VarType};
 use std::collections::HashMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Duration;
 use toml::Spanned;
@@ -441,8 +441,13 @@ impl System {
                         .into());
                 }
                 let resolved = match value.get_ref() {
-                    toml::Value::String(v) if v.contains(OUT_DIR) => toml::Value::String(
-                        v.replace(OUT_DIR, &scene.out_dir().display().to_string()),
+                    toml::Value::String(v) => toml::Value::String(
+                        resolve_placeholders(v, &scene.out_dir()).map_err(|m| {
+                            scene.invalid(
+                                value.span(),
+                                format!("unit '{name}', parameter '{}': {m}", var.name),
+                            )
+                        })?,
                     ),
                     v => v.clone(),
                 };
@@ -790,6 +795,27 @@ fn article(c: Causality) -> &'static str {
 
 /// Placeholder in a string parameter for the run's output folder ([`Scene::out_dir`]).
 pub const OUT_DIR: &str = "{out_dir}";
+
+/// `value` with [`OUT_DIR`] replaced by `out_dir`. Any other `{name}` (letters, digits, `_`) is
+/// refused: a misspelt placeholder would otherwise become a folder of that name.
+pub fn resolve_placeholders(value: &str, out_dir: &Path) -> Result<String, String> {
+    let mut rest = value;
+    while let Some(open) = rest.find('{') {
+        let after = &rest[open + 1..];
+        if let Some(close) = after.find('}') {
+            let name = &after[..close];
+            let ident = !name.is_empty()
+                && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+            if ident && name != &OUT_DIR[1..OUT_DIR.len() - 1] {
+                return Err(format!(
+                    "unknown placeholder '{{{name}}}'; the only one in parameter strings is '{OUT_DIR}' (the run's output folder)"
+                ));
+            }
+        }
+        rest = after;
+    }
+    Ok(value.replace(OUT_DIR, &out_dir.display().to_string()))
+}
 
 fn set_value(
     instance: &mut Instance,

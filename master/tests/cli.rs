@@ -244,4 +244,26 @@ variable = "support.u_tie"
         .1;
     assert_eq!(rows.len(), 3);
     assert!(!here.join("{out_dir}").exists());
+    // a misspelt placeholder is refused before anything runs, naming the unit and parameter
+    let bad = scene_file(
+        "out-dir-misspelt",
+        &text.replace("{out_dir}/dem", "{outdir}/dem"),
+    );
+    let o = master()
+        .current_dir(bad.parent().unwrap())
+        .env("RUST_BACKTRACE", "0")
+        .arg("run")
+        .arg(&bad)
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(
+        err.contains("unit 'support', parameter 'output_dir'")
+            && err.contains("unknown placeholder '{outdir}'")
+            && err.contains("'{out_dir}'"),
+        "{err}"
+    );
+    assert!(!bad.parent().unwrap().join("{outdir}").exists());
 }
