@@ -659,12 +659,82 @@ fn settle_until(
     }
 }
 
+/// First bytes of a preparation checkpoint file.
+const CHECKPOINT_MAGIC: &[u8; 16] = b"FMU-DEM-PREP-CKP";
+
+/// Where a stopped preparation stands ([`Assembly::prepare_resumable`]): the engine state after
+/// the last completed lift (or the compaction) and what is needed to continue exactly.
+#[derive(Serialize, Deserialize)]
+struct PrepCheckpoint {
+    spec: PrepSpec,
+    placed: usize,
+    lifts: usize,
+    compacted: bool,
+    rng: u64,
+    state: State,
+    log: Vec<String>,
+    wall_time: f64,
+}
+
+impl PrepCheckpoint {
+    fn write(&self, path: &std::path::Path) -> Result<(), AssemblyError> {
+        let file_err = |m: String| AssemblyError::File {
+            path: path.display().to_string(),
+            message: m,
+        };
+        let mut bytes = CHECKPOINT_MAGIC.to_vec();
+        bytes.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+        bytes.extend(postcard::to_stdvec(self).map_err(|e| file_err(e.to_string()))?);
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).map_err(|e| file_err(e.to_string()))?;
+        }
+        // a stop or a crash while writing must not destroy the last good checkpoint
+        let tmp = path.with_extension("partial");
+        std::fs::write(&tmp, bytes).map_err(|e| file_err(e.to_string()))?;
+        std::fs::rename(&tmp, path).map_err(|e| file_err(e.to_string()))
+    }
+
+    fn read(path: &std::path::Path) -> Result<Self, AssemblyError> {
+        let file_err = |m: String| AssemblyError::File {
+            path: path.display().to_string(),
+            message: m,
+        };
+        let bytes = std::fs::read(path).map_err(|e| file_err(e.to_string()))?;
+        if bytes.len() < 20 || &bytes[..16] != CHECKPOINT_MAGIC {
+            return Err(file_err(
+                "not a preparation checkpoint (magic missing)".into(),
+            ));
+        }
+        let v = u32::from_le_bytes([bytes[16], bytes[17], bytes[18], bytes[19]]);
+        if v != FORMAT_VERSION {
+            return Err(file_err(format!(
+                "checkpoint format version {v}, this build reads {FORMAT_VERSION}; remove it to start afresh"
+            )));
+        }
+        postcard::from_bytes(&bytes[20..]).map_err(|e| file_err(format!("corrupt body: {e}")))
+    }
+}
+
 impl Assembly {
     /// Prepares an assembly (deterministic for a given spec). `progress` receives log lines.
-    pub fn prepare(
+    pub fn prepare(spec: &PrepSpec, progress: impl FnMut(&str)) -> Result<Assembly, AssemblyError> {
+        Ok(Self::prepare_resumable(spec, None, |_| false, progress)?
+            .expect("a preparation that is never stopped ends with an assembly"))
+    }
+
+    /// [`Assembly::prepare`] with a checkpoint file: when `checkpoint` exists it must hold this
+    /// spec's preparation, which continues from it; after every deposition lift and after the
+    /// compaction the file is (atomically) rewritten. `stop(n)` is asked after each of those
+    /// phases, `n` counting the phases done in this call: `true` ends the call with `Ok(None)`,
+    /// the checkpoint on disk. The result is the same, bit for bit, however often the
+    /// preparation was stopped and resumed. The caller removes the checkpoint once the
+    /// assembly is written.
+    pub fn prepare_resumable(
         spec: &PrepSpec,
+        checkpoint: Option<&std::path::Path>,
+        mut stop: impl FnMut(usize) -> bool,
         mut progress: impl FnMut(&str),
-    ) -> Result<Assembly, AssemblyError> {
+    ) -> Result<Option<Assembly>, AssemblyError> {
         let start = Instant::now();
         let g = spec.geometry;
         g.validate().map_err(AssemblyError::Invalid)?;
@@ -781,12 +851,83 @@ impl Assembly {
             None,
         )
         .map_err(eng("world"))?;
-        // deposition in lifts: particles lie flat (long axis along x, thin axis vertical, a small
-        // random yaw and tilt), shelf-packed row by row and layer by layer above the current top
         let (hl, hw) = (0.5 * g.box_length, 0.5 * g.box_width);
         let margin = 0.002 * spec.size_scale;
         let mut placed = 0;
         let mut lift = 0;
+        let mut compacted = false;
+        let mut before = 0.0;
+        let mut phases = 0;
+        if let Some(c) = checkpoint.filter(|p| p.exists()) {
+            let cp = PrepCheckpoint::read(c)?;
+            if cp.spec != *spec {
+                return Err(AssemblyError::Invalid(format!(
+                    "checkpoint {} belongs to another preparation (seed {}, size scale {}); remove it or name another checkpoint file",
+                    c.display(),
+                    cp.spec.seed,
+                    cp.spec.size_scale
+                )));
+            }
+            let poses: Vec<Pose> = (0..cp.placed)
+                .map(|b| Pose {
+                    position: cp.state.position[b],
+                    orientation: dem::Quat::IDENTITY,
+                    velocity: Vec3::ZERO,
+                })
+                .collect();
+            world = build_world(
+                config,
+                prep_contact,
+                &shapes,
+                &particles[..cp.placed],
+                &poses,
+                spec.density,
+                &g,
+                &walls,
+                None,
+            )
+            .map_err(eng("resume"))?;
+            world.restore(cp.state).map_err(eng("resume"))?;
+            (placed, lift, compacted, before) = (cp.placed, cp.lifts, cp.compacted, cp.wall_time);
+            rng = Rng::new(cp.rng);
+            log = cp.log;
+            say(
+                format!(
+                    "resumed from {} after lift {lift}{} ({placed} particles, t = {:.3} s, {before:.1} s wall before)",
+                    c.display(),
+                    if compacted { " and the compaction" } else { "" },
+                    world.time()
+                ),
+                &mut log,
+            );
+        }
+        let wall = |start: &Instant| before + start.elapsed().as_secs_f64();
+        // after each phase: checkpoint, then ask whether to stop
+        let mut phase_done = |world: &World,
+                              placed: usize,
+                              lift: usize,
+                              compacted: bool,
+                              rng: &Rng,
+                              log: &[String]|
+         -> Result<bool, AssemblyError> {
+            if let Some(c) = checkpoint {
+                PrepCheckpoint {
+                    spec: spec.clone(),
+                    placed,
+                    lifts: lift,
+                    compacted,
+                    rng: rng.state(),
+                    state: world.clone_state(),
+                    log: log.to_vec(),
+                    wall_time: before + start.elapsed().as_secs_f64(),
+                }
+                .write(c)?;
+            }
+            phases += 1;
+            Ok(stop(phases))
+        };
+        // deposition in lifts: particles lie flat (long axis along x, thin axis vertical, a small
+        // random yaw and tilt), shelf-packed row by row and layer by layer above the current top
         world.set_local_damping(0.0).map_err(eng("deposition"))?;
         while placed < particles.len() {
             let top = (0..placed)
@@ -860,24 +1001,32 @@ impl Assembly {
                 format!(
                     "lift {lift}: {placed} particles, column {h:.3} m, t = {:.3} s, KE/particle {ke:.2e} J, unbalanced {ub:.3}, wall {:.1} s",
                     world.time(),
-                    start.elapsed().as_secs_f64()
+                    wall(&start)
                 ),
                 &mut log,
             );
+            if phase_done(&world, placed, lift, false, &rng, &log)? {
+                return Ok(None);
+            }
         }
         // compaction: settle the low-friction packing fully
-        world
-            .set_local_damping(spec.local_damping)
-            .map_err(eng("compaction"))?;
-        let (_, ke, ub) = settle_until(&mut world, placed, spec, spec.max_settle_time, 0.05)
-            .map_err(eng("compaction"))?;
-        say(
-            format!(
-                "compaction (μ = {}): KE/particle {ke:.2e} J, unbalanced {ub:.3}",
-                spec.deposition_friction
-            ),
-            &mut log,
-        );
+        if !compacted {
+            world
+                .set_local_damping(spec.local_damping)
+                .map_err(eng("compaction"))?;
+            let (_, ke, ub) = settle_until(&mut world, placed, spec, spec.max_settle_time, 0.05)
+                .map_err(eng("compaction"))?;
+            say(
+                format!(
+                    "compaction (μ = {}): KE/particle {ke:.2e} J, unbalanced {ub:.3}",
+                    spec.deposition_friction
+                ),
+                &mut log,
+            );
+            if phase_done(&world, placed, lift, true, &rng, &log)? {
+                return Ok(None);
+            }
+        }
         // shoulder shaping and the tie pocket: keep particles below the target surface and
         // particles with no vertex inside the tie's footprint above its design bottom
         let poses = poses_of(&world, placed);
@@ -918,7 +1067,7 @@ impl Assembly {
         let report = PrepReport {
             particles: n,
             generated,
-            wall_time: start.elapsed().as_secs_f64(),
+            wall_time: wall(&start),
             simulated_time: world.time(),
             steps: world.state().step,
             time_step,
@@ -930,7 +1079,7 @@ impl Assembly {
         let mut state = world.clone_state();
         state.time = 0.0;
         state.step = 0;
-        Ok(Assembly {
+        Ok(Some(Assembly {
             version: FORMAT_VERSION,
             spec: spec.clone(),
             shapes,
@@ -940,7 +1089,7 @@ impl Assembly {
             state,
             report,
             subgrade: None,
-        })
+        }))
     }
 
     /// Continues the final settling of a stored assembly for at most `max_time` s (simulated)

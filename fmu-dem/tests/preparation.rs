@@ -1,5 +1,7 @@
 //! Preparation of a micro assembly (small box, sizes × 2.4: ≈ 90 particles, ≈ 15 s): it settles,
-//! the crosstie sits near its design level, and two runs from the same seed are identical.
+//! the crosstie sits near its design level, and a run stopped after its first lift and after the
+//! compaction, resumed each time from its checkpoint file, ends identical to an uninterrupted run
+//! from the same seed.
 
 use dem_unit::assembly::{Assembly, PrepSpec};
 
@@ -12,11 +14,47 @@ fn micro() -> PrepSpec {
 
 #[test]
 fn micro_preparation_settles_and_is_deterministic() {
+    let ck = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("micro.checkpoint");
+    let _ = std::fs::remove_file(&ck);
     let (a, b) = std::thread::scope(|s| {
         let ha = s.spawn(|| Assembly::prepare(&micro(), |_| {}).unwrap());
-        let hb = s.spawn(|| Assembly::prepare(&micro(), |_| {}).unwrap());
+        let hb = s.spawn(|| {
+            let once = |n: usize| n >= 1;
+            // stopped after the first lift, then after the next phase, then to the end
+            assert!(
+                Assembly::prepare_resumable(&micro(), Some(&ck), once, |_| {})
+                    .unwrap()
+                    .is_none()
+            );
+            assert!(ck.exists(), "no checkpoint written");
+            let other = PrepSpec { seed: 2, ..micro() };
+            let e = Assembly::prepare_resumable(&other, Some(&ck), once, |_| {})
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("belongs to another preparation"), "{e}");
+            assert!(
+                Assembly::prepare_resumable(&micro(), Some(&ck), once, |_| {})
+                    .unwrap()
+                    .is_none()
+            );
+            let mut log = Vec::new();
+            let b = Assembly::prepare_resumable(
+                &micro(),
+                Some(&ck),
+                |_| false,
+                |l| log.push(l.to_string()),
+            )
+            .unwrap()
+            .expect("not stopped");
+            assert!(
+                log.iter().any(|l| l.starts_with("resumed from")),
+                "{log:#?}"
+            );
+            b
+        });
         (ha.join().unwrap(), hb.join().unwrap())
     });
+    std::fs::remove_file(&ck).unwrap();
     assert!(a.report.settled, "{:#?}", a.report.log);
     assert!(a.particles.len() >= 50, "{} particles", a.particles.len());
     // deterministic from the seed: everything but the wall-clock report

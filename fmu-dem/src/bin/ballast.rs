@@ -52,6 +52,10 @@ enum Command {
         lift_height: Option<f64>,
         #[arg(long)]
         out: PathBuf,
+        /// Stop cleanly after the first lift (or the compaction) that ends past this many seconds
+        /// of wall time; the same command continues from `<out>.checkpoint`.
+        #[arg(long)]
+        max_wall: Option<f64>,
     },
     /// Continues the final settling of an assembly (in place or to --out).
     Settle {
@@ -168,6 +172,7 @@ fn main() -> Result<()> {
             particles,
             lift_height,
             out,
+            max_wall,
         } => {
             let mut spec = match preset {
                 Preset::Seed => PrepSpec::seed_model(seed),
@@ -189,12 +194,36 @@ fn main() -> Result<()> {
                 }
                 spec.lift_height = h;
             }
+            if let Some(m) = max_wall {
+                if m.is_nan() || m < 0.0 {
+                    bail!("--max-wall must be a number of seconds >= 0, got {m}");
+                }
+            }
+            // every lift and the compaction leave a checkpoint: an interrupted or stopped
+            // preparation continues from it when the same command runs again
+            let checkpoint = out.with_extension("checkpoint");
             let t = Instant::now();
-            let a = Assembly::prepare(&spec, |s| {
-                eprintln!("[{:8.1} s] {s}", t.elapsed().as_secs_f64())
-            })
+            let limit = max_wall.unwrap_or(f64::INFINITY);
+            let a = Assembly::prepare_resumable(
+                &spec,
+                Some(&checkpoint),
+                |_| t.elapsed().as_secs_f64() >= limit,
+                |s| eprintln!("[{:8.1} s] {s}", t.elapsed().as_secs_f64()),
+            )
             .context("preparing the assembly")?;
+            let Some(a) = a else {
+                println!(
+                    "stopped after {:.1} s wall (--max-wall); {} holds the preparation so far: run the same command to continue",
+                    t.elapsed().as_secs_f64(),
+                    checkpoint.display()
+                );
+                return Ok(());
+            };
             a.write(&out)?;
+            if checkpoint.exists() {
+                std::fs::remove_file(&checkpoint)
+                    .with_context(|| format!("removing {}", checkpoint.display()))?;
+            }
             let c = a.checks()?;
             println!(
                 "wrote {} ({} bytes): {} particles, prepared in {:.1} s wall, {:.3} s simulated",
