@@ -804,8 +804,8 @@ pub fn resolve_placeholders(value: &str, out_dir: &Path) -> Result<String, Strin
         let after = &rest[open + 1..];
         if let Some(close) = after.find('}') {
             let name = &after[..close];
-            let ident = !name.is_empty()
-                && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+            let ident =
+                !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
             if ident && name != &OUT_DIR[1..OUT_DIR.len() - 1] {
                 return Err(format!(
                     "unknown placeholder '{{{name}}}'; the only one in parameter strings is '{OUT_DIR}' (the run's output folder)"
