@@ -659,6 +659,15 @@ fn settle_until(
     }
 }
 
+/// Writes `bytes` to `<path>.partial` and renames it to `path`: a stop or a crash while writing
+/// leaves the previous file intact.
+fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".partial");
+    std::fs::write(&tmp, bytes)?;
+    std::fs::rename(&tmp, path)
+}
+
 /// First bytes of a preparation checkpoint file.
 const CHECKPOINT_MAGIC: &[u8; 16] = b"FMU-DEM-PREP-CKP";
 
@@ -688,10 +697,7 @@ impl PrepCheckpoint {
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).map_err(|e| file_err(e.to_string()))?;
         }
-        // a stop or a crash while writing must not destroy the last good checkpoint
-        let tmp = path.with_extension("partial");
-        std::fs::write(&tmp, bytes).map_err(|e| file_err(e.to_string()))?;
-        std::fs::rename(&tmp, path).map_err(|e| file_err(e.to_string()))
+        write_atomic(path, &bytes).map_err(|e| file_err(e.to_string()))
     }
 
     fn read(path: &std::path::Path) -> Result<Self, AssemblyError> {
@@ -1289,7 +1295,8 @@ impl Assembly {
         Ok(w)
     }
 
-    /// Writes the assembly: 16-byte magic, format version (u32 little endian), postcard body.
+    /// Writes the assembly: 16-byte magic, format version (u32 little endian), postcard body
+    /// (through `<path>.partial`, so an interrupted write keeps the previous file).
     pub fn write(&self, path: &std::path::Path) -> Result<(), AssemblyError> {
         let file_err = |m: String| AssemblyError::File {
             path: path.display().to_string(),
@@ -1305,7 +1312,7 @@ impl Assembly {
                 std::fs::create_dir_all(dir).map_err(|e| file_err(e.to_string()))?;
             }
         }
-        std::fs::write(path, bytes).map_err(|e| file_err(e.to_string()))
+        write_atomic(path, &bytes).map_err(|e| file_err(e.to_string()))
     }
 
     /// Reads an assembly written by [`Assembly::write`]; refuses other files and versions.

@@ -125,7 +125,30 @@ pub fn condition(
     cycles: usize,
     spec: &CycleSpec,
     normal_stiffness: Option<f64>,
+    progress: impl FnMut(&str),
+) -> Result<(Assembly, Vec<Cycle>), AssemblyError> {
+    condition_with(
+        assembly,
+        pulse,
+        cycles,
+        spec,
+        normal_stiffness,
+        progress,
+        |_, _| Ok(false),
+    )
+}
+
+/// [`condition`] that hands the assembly conditioned so far and the cycles done to `after_cycle`
+/// after every cycle (to write them as it goes: a long conditioning then loses at most one
+/// cycle); `Ok(true)` from it ends the conditioning after that cycle.
+pub fn condition_with(
+    assembly: &Assembly,
+    pulse: &LoadPulse,
+    cycles: usize,
+    spec: &CycleSpec,
+    normal_stiffness: Option<f64>,
     mut progress: impl FnMut(&str),
+    mut after_cycle: impl FnMut(&Assembly, &[Cycle]) -> Result<bool, AssemblyError>,
 ) -> Result<(Assembly, Vec<Cycle>), AssemblyError> {
     if !(pulse.amplitude.is_finite() && pulse.amplitude > 0.0) {
         return Err(AssemblyError::Invalid(format!(
@@ -180,15 +203,34 @@ pub fn condition(
             c.wall_time
         ));
         done.push(c);
+        let b = conditioned(&out, &mut sim, pulse, &done, t0)?;
+        if after_cycle(&b, &done)? || k == cycles {
+            return Ok((b, done));
+        }
     }
+    let b = conditioned(&out, &mut sim, pulse, &done, t0)?;
+    Ok((b, done))
+}
+
+/// `base` with the rest state of `sim` after the cycles `done` and their report line.
+fn conditioned(
+    base: &Assembly,
+    sim: &mut Sim,
+    pulse: &LoadPulse,
+    done: &[Cycle],
+    t0: Instant,
+) -> Result<Assembly, AssemblyError> {
+    let mut out = base.clone();
     out.state = sim.state_as_settled();
     let wall = t0.elapsed().as_secs_f64();
     let per_cycle: Vec<String> = done
         .iter()
         .map(|c| format!("{:+.4}", c.permanent * 1e3))
         .collect();
+    let total: f64 = done.iter().map(|c| c.permanent).sum();
     out.report.log.push(format!(
-        "conditioned: {cycles} cycles of a {:.1} N × {:.4} s rail-seat half-sine, permanent displacement per cycle (mm) [{}], total {:+.4} mm, {wall:.1} s wall",
+        "conditioned: {} cycles of a {:.1} N × {:.4} s rail-seat half-sine, permanent displacement per cycle (mm) [{}], total {:+.4} mm, {wall:.1} s wall",
+        done.len(),
         pulse.amplitude,
         pulse.duration,
         per_cycle.join(", "),
@@ -200,5 +242,5 @@ pub fn condition(
     if let Some(last) = done.last() {
         out.report.settled = last.at_rest;
     }
-    Ok((out, done))
+    Ok(out)
 }

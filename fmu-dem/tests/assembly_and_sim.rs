@@ -3,7 +3,7 @@
 
 use dem_unit::assembly::Assembly;
 use dem_unit::calibration::LoadPulse;
-use dem_unit::conditioning::{load_cycle, CycleSpec};
+use dem_unit::conditioning::{condition, condition_with, load_cycle, CycleSpec};
 use dem_unit::gradation::Gradation;
 use dem_unit::sim::{Sim, SimOptions};
 use std::path::Path;
@@ -323,4 +323,50 @@ fn holding_the_far_shoulders_keeps_equilibrium_rollback_and_the_response() {
         }
     )
     .is_err());
+}
+
+/// Conditioning in pieces (`ballast condition --max-wall`, or a conditioning interrupted after the
+/// file was written following a cycle) continues exactly: two cycles in one call, and one cycle,
+/// stop, one more from the written assembly, end in the same state bit for bit.
+#[test]
+fn conditioning_stopped_after_a_cycle_continues_exactly() {
+    let a = assembly();
+    let pulse = LoadPulse::acela(&a.spec.geometry);
+    let spec = CycleSpec::default();
+    let (whole, pieces) = std::thread::scope(|s| {
+        let h = s.spawn(|| condition(&a, &pulse, 2, &spec, None, |_| {}).unwrap());
+        let mut seen = 0;
+        let (first, done) = condition_with(
+            &a,
+            &pulse,
+            2,
+            &spec,
+            None,
+            |_| {},
+            |_, d| {
+                seen = d.len();
+                Ok(true)
+            },
+        )
+        .unwrap();
+        assert_eq!((seen, done.len()), (1, 1), "stopped after the first cycle");
+        assert!(first
+            .report
+            .log
+            .last()
+            .unwrap()
+            .starts_with("conditioned: 1 cycles"));
+        // through the file format, as the command does it
+        let path = std::env::temp_dir().join(format!("cond-{}.bin", std::process::id()));
+        first.write(&path).unwrap();
+        let back = Assembly::read(&path).unwrap();
+        std::fs::remove_file(&path).unwrap();
+        let (second, _) = condition(&back, &pulse, 1, &spec, None, |_| {}).unwrap();
+        (h.join().unwrap(), second)
+    });
+    assert_eq!(whole.1.len(), 2);
+    assert!(
+        whole.0.state == pieces.state,
+        "conditioning in pieces differs"
+    );
 }

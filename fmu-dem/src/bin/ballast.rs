@@ -92,6 +92,10 @@ enum Command {
         /// CSV of the cycles.
         #[arg(long)]
         csv: Option<PathBuf>,
+        /// Stop cleanly after the first cycle that ends past this many seconds of wall time.
+        /// The assembly (and CSV) are written after every cycle either way.
+        #[arg(long)]
+        max_wall: Option<f64>,
     },
     /// Half-sine loading for several k_n; fits support stiffness vs k_n; picks k_n for a target.
     Calibrate {
@@ -260,7 +264,13 @@ fn main() -> Result<()> {
             kn,
             out,
             csv,
+            max_wall,
         } => {
+            if let Some(m) = max_wall {
+                if m.is_nan() || m < 0.0 {
+                    bail!("--max-wall must be a number of seconds >= 0, got {m}");
+                }
+            }
             let a = Assembly::read(&assembly)?;
             let mut pulse = LoadPulse::acela(&a.spec.geometry);
             pulse.amplitude = amplitude.unwrap_or(factor * pulse.amplitude);
@@ -271,39 +281,56 @@ fn main() -> Result<()> {
             );
             let t = Instant::now();
             let spec = conditioning::CycleSpec::default();
-            let (b, done) = conditioning::condition(&a, &pulse, cycles, &spec, kn, |s| {
-                eprintln!("[{:8.1} s] {s}", t.elapsed().as_secs_f64())
-            })?;
             let out = out.unwrap_or(assembly);
-            b.write(&out)?;
-            let mut text = String::from(
-                "cycle,peak_force_N,peak_displacement_m,permanent_displacement_m,elastic_displacement_m,secant_stiffness_N_per_m,at_rest,wall_s\n",
-            );
-            for (k, c) in done.iter().enumerate() {
-                text.push_str(&format!(
-                    "{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{:.2}\n",
-                    k + 1,
-                    c.peak_force,
-                    c.peak_displacement,
-                    c.permanent,
-                    c.elastic(),
-                    c.stiffness(),
-                    c.at_rest,
-                    c.wall_time
-                ));
-            }
-            print!("{text}");
-            if let Some(p) = csv {
-                if let Some(d) = p.parent() {
-                    std::fs::create_dir_all(d)?;
+            let limit = max_wall.unwrap_or(f64::INFINITY);
+            // written after every cycle: an interrupted conditioning keeps the cycles it did
+            let save = |b: &Assembly, done: &[conditioning::Cycle]| -> Result<()> {
+                b.write(&out)?;
+                if let Some(p) = &csv {
+                    if let Some(d) = p.parent() {
+                        std::fs::create_dir_all(d)?;
+                    }
+                    std::fs::write(p, cycles_csv(done))
+                        .with_context(|| format!("writing {}", p.display()))?;
                 }
-                std::fs::write(&p, &text).with_context(|| format!("writing {}", p.display()))?;
+                Ok(())
+            };
+            let mut failed = None;
+            let (b, done) = conditioning::condition_with(
+                &a,
+                &pulse,
+                cycles,
+                &spec,
+                kn,
+                |s| eprintln!("[{:8.1} s] {s}", t.elapsed().as_secs_f64()),
+                |b, done| match save(b, done) {
+                    Ok(()) => Ok(t.elapsed().as_secs_f64() >= limit),
+                    Err(e) => {
+                        failed = Some(e);
+                        Ok(true)
+                    }
+                },
+            )?;
+            if let Some(e) = failed {
+                return Err(e.context("writing the conditioned assembly"));
             }
+            if done.is_empty() {
+                save(&b, &done)?;
+            }
+            print!("{}", cycles_csv(&done));
             println!(
-                "{}\nwrote {} ({:.1} s wall)",
+                "{}\nwrote {} ({:.1} s wall){}",
                 b.report.log.last().map_or("", |s| s.as_str()),
                 out.display(),
-                t.elapsed().as_secs_f64()
+                t.elapsed().as_secs_f64(),
+                if done.len() < cycles {
+                    format!(
+                        "; stopped after {} of {cycles} cycles (--max-wall)",
+                        done.len()
+                    )
+                } else {
+                    String::new()
+                }
             );
         }
         Command::Calibrate {
@@ -551,4 +578,25 @@ fn hold(path: &std::path::Path, beyond: &[f64], repeat: usize) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// The CSV of conditioning cycles (`ballast condition --csv`).
+fn cycles_csv(done: &[conditioning::Cycle]) -> String {
+    let mut text = String::from(
+        "cycle,peak_force_N,peak_displacement_m,permanent_displacement_m,elastic_displacement_m,secant_stiffness_N_per_m,at_rest,wall_s\n",
+    );
+    for (k, c) in done.iter().enumerate() {
+        text.push_str(&format!(
+            "{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{:.2}\n",
+            k + 1,
+            c.peak_force,
+            c.peak_displacement,
+            c.permanent,
+            c.elastic(),
+            c.stiffness(),
+            c.at_rest,
+            c.wall_time
+        ));
+    }
+    text
 }
