@@ -687,38 +687,60 @@ struct PrepCheckpoint {
 
 impl PrepCheckpoint {
     fn write(&self, path: &std::path::Path) -> Result<(), AssemblyError> {
-        let file_err = |m: String| AssemblyError::File {
-            path: path.display().to_string(),
-            message: m,
-        };
-        let mut bytes = CHECKPOINT_MAGIC.to_vec();
-        bytes.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
-        bytes.extend(postcard::to_stdvec(self).map_err(|e| file_err(e.to_string()))?);
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).map_err(|e| file_err(e.to_string()))?;
-        }
-        write_atomic(path, &bytes).map_err(|e| file_err(e.to_string()))
+        write_framed(path, CHECKPOINT_MAGIC, self)
     }
 
     fn read(path: &std::path::Path) -> Result<Self, AssemblyError> {
-        let file_err = |m: String| AssemblyError::File {
-            path: path.display().to_string(),
-            message: m,
-        };
-        let bytes = std::fs::read(path).map_err(|e| file_err(e.to_string()))?;
-        if bytes.len() < 20 || &bytes[..16] != CHECKPOINT_MAGIC {
-            return Err(file_err(
-                "not a preparation checkpoint (magic missing)".into(),
+        let (v, body) = read_framed(path, CHECKPOINT_MAGIC, "a preparation checkpoint")?;
+        if v != FORMAT_VERSION {
+            return Err(file_error(
+                path,
+                format!("checkpoint format version {v}, this build reads {FORMAT_VERSION}; remove it to start afresh"),
             ));
         }
-        let v = u32::from_le_bytes([bytes[16], bytes[17], bytes[18], bytes[19]]);
-        if v != FORMAT_VERSION {
-            return Err(file_err(format!(
-                "checkpoint format version {v}, this build reads {FORMAT_VERSION}; remove it to start afresh"
-            )));
-        }
-        postcard::from_bytes(&bytes[20..]).map_err(|e| file_err(format!("corrupt body: {e}")))
+        postcard::from_bytes(&body).map_err(|e| file_error(path, format!("corrupt body: {e}")))
     }
+}
+
+fn file_error(path: &std::path::Path, message: String) -> AssemblyError {
+    AssemblyError::File {
+        path: path.display().to_string(),
+        message,
+    }
+}
+
+/// Writes `value` as one of our files: 16-byte `magic`, format version (u32 little endian),
+/// postcard body, through [`write_atomic`].
+fn write_framed<T: Serialize>(
+    path: &std::path::Path,
+    magic: &[u8; 16],
+    value: &T,
+) -> Result<(), AssemblyError> {
+    let body = postcard::to_stdvec(value).map_err(|e| file_error(path, e.to_string()))?;
+    let mut bytes = Vec::with_capacity(body.len() + 20);
+    bytes.extend_from_slice(magic);
+    bytes.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    bytes.extend_from_slice(&body);
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| file_error(path, e.to_string()))?;
+    }
+    write_atomic(path, &bytes).map_err(|e| file_error(path, e.to_string()))
+}
+
+/// Format version and body of a file written by [`write_framed`]; refuses another `magic`,
+/// saying the file is not `what`.
+fn read_framed(
+    path: &std::path::Path,
+    magic: &[u8; 16],
+    what: &str,
+) -> Result<(u32, Vec<u8>), AssemblyError> {
+    let mut bytes = std::fs::read(path).map_err(|e| file_error(path, e.to_string()))?;
+    if bytes.len() < 20 || &bytes[..16] != magic {
+        return Err(file_error(path, format!("not {what} (magic missing)")));
+    }
+    let v = u32::from_le_bytes([bytes[16], bytes[17], bytes[18], bytes[19]]);
+    bytes.drain(..20);
+    Ok((v, bytes))
 }
 
 impl Assembly {
@@ -1298,41 +1320,19 @@ impl Assembly {
     /// Writes the assembly: 16-byte magic, format version (u32 little endian), postcard body
     /// (through `<path>.partial`, so an interrupted write keeps the previous file).
     pub fn write(&self, path: &std::path::Path) -> Result<(), AssemblyError> {
-        let file_err = |m: String| AssemblyError::File {
-            path: path.display().to_string(),
-            message: m,
-        };
-        let body = postcard::to_stdvec(self).map_err(|e| file_err(e.to_string()))?;
-        let mut bytes = Vec::with_capacity(body.len() + 20);
-        bytes.extend_from_slice(MAGIC);
-        bytes.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
-        bytes.extend_from_slice(&body);
-        if let Some(dir) = path.parent() {
-            if !dir.as_os_str().is_empty() {
-                std::fs::create_dir_all(dir).map_err(|e| file_err(e.to_string()))?;
-            }
-        }
-        write_atomic(path, &bytes).map_err(|e| file_err(e.to_string()))
+        write_framed(path, MAGIC, self)
     }
 
     /// Reads an assembly written by [`Assembly::write`]; refuses other files and versions.
     pub fn read(path: &std::path::Path) -> Result<Assembly, AssemblyError> {
-        let file_err = |m: String| AssemblyError::File {
-            path: path.display().to_string(),
-            message: m,
-        };
-        let bytes = std::fs::read(path).map_err(|e| file_err(e.to_string()))?;
-        if bytes.len() < 20 || &bytes[..16] != MAGIC {
-            return Err(file_err(
-                "not an fmu-dem assembly file (magic missing)".into(),
-            ));
-        }
-        let v = u32::from_le_bytes([bytes[16], bytes[17], bytes[18], bytes[19]]);
+        let (v, body) = read_framed(path, MAGIC, "an fmu-dem assembly file")?;
+        let bytes = &body;
+        let file_err = |m: String| file_error(path, m);
         let corrupt = |e: postcard::Error| file_err(format!("corrupt body: {e}"));
         match v {
-            FORMAT_VERSION => postcard::from_bytes(&bytes[20..]).map_err(corrupt),
+            FORMAT_VERSION => postcard::from_bytes(bytes).map_err(corrupt),
             1 => {
-                let a: AssemblyV1 = postcard::from_bytes(&bytes[20..]).map_err(corrupt)?;
+                let a: AssemblyV1 = postcard::from_bytes(bytes).map_err(corrupt)?;
                 Ok(Assembly {
                     version: FORMAT_VERSION,
                     spec: a.spec,
