@@ -653,13 +653,29 @@ impl Sim {
         0.5 * (vs(self.seats[0]) + vs(self.seats[1]))
     }
 
-    /// Crosstie acceleration (m/s², up positive) for the rail-seat force `f_seat` (N per seat):
-    /// `(F_total − 2 F_applied + 2 F_seat)/M`, F_total the last force evaluation (centroid).
+    /// Crosstie acceleration at the rail seats (m/s², up positive; the mean of both seats, like
+    /// [`Sim::tie_displacement`] and [`Sim::tie_velocity`]) for the rail-seat force `f_seat` (N per
+    /// seat), from the last force evaluation: the centroid's `(F_total − 2 F_applied + 2 F_seat)/M`
+    /// plus `α × r + ω × (ω × r)` at the seats' mean point `r`, with `α = J⁻¹ (τ − ω × J ω)`
+    /// (Euler's equations; τ with the same change of the seat forces).
     pub fn tie_acceleration(&self, f_seat: f64) -> f64 {
         let w = self.world_ref();
         let t = self.assembly.tie();
-        let f = w.state().force[t].z;
-        (f + 2.0 * (f_seat - self.clock.applied)) / w.body(t).mass
+        let st = w.state();
+        let df = f_seat - self.clock.applied;
+        let a_centroid = (st.force[t].z + 2.0 * df) / w.body(t).mass;
+        let r = w
+            .orientation(t)
+            .rotate((self.seats[0] + self.seats[1]) * 0.5);
+        let torque = st.torque[t] + r.cross(Vec3::new(0.0, 0.0, 2.0 * df));
+        let om = st.angular_velocity[t];
+        // Euler's equations in the principal frame
+        let (q, j) = (st.orientation[t], w.body(t).inertia);
+        let om_p = q.conjugate().rotate(om);
+        let l_p = Vec3::new(j.x * om_p.x, j.y * om_p.y, j.z * om_p.z);
+        let rhs = q.conjugate().rotate(torque) - om_p.cross(l_p);
+        let alpha = q.rotate(Vec3::new(rhs.x / j.x, rhs.y / j.y, rhs.z / j.z));
+        a_centroid + alpha.cross(r).z + om.cross(om.cross(r)).z
     }
 
     /// Vertical force of the ballast on the crosstie (N, up positive), weight included.

@@ -82,7 +82,7 @@ pub const VARIABLES: &[Variable] = &[
     Variable::output("v_tie", vr::V_TIE, "m/s", &[])
         .describe("rail-seat velocity of the crosstie, up positive"),
     Variable::output("a_tie", vr::A_TIE, "m/s2", &[vr::F_SEAT])
-        .describe("crosstie acceleration, up positive"),
+        .describe("rail-seat acceleration of the crosstie (mean of both seats, rotation included), up positive"),
     Variable::output("F_ballast", vr::F_BALLAST, "N", &[])
         .describe("change of the ballast force on the crosstie per rail seat since t = 0, up positive"),
     Variable::output("F_reaction", vr::F_REACTION, "N", &[])

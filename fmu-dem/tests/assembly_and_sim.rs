@@ -370,3 +370,43 @@ fn conditioning_stopped_after_a_cycle_continues_exactly() {
         "conditioning in pieces differs"
     );
 }
+
+/// `a_tie` is the acceleration of the rail seats, whose mean displacement and velocity are `u_tie`
+/// and `v_tie`: over an ACELA-like pulse, the velocity Verlet identity `v(n+1) − v(n) =
+/// Δt (a(n) + a(n+1))/2` holds for them to 0.8 % RMS of the acceleration (the centroid's own
+/// residual under a ramped load); the centroid acceleration alone misses the tie's rotation
+/// (6.3 % RMS, up to 4.9 m/s² on this box).
+#[test]
+fn tie_acceleration_is_the_rate_of_the_seat_velocity() {
+    let a = assembly();
+    let mut s = Sim::new(a, SimOptions::default()).unwrap();
+    let dt = s.time_step();
+    let n = (0.04 / dt) as usize;
+    let force = |t: f64| {
+        if t < 0.03 {
+            -4000.0 * (std::f64::consts::PI * t / 0.03).sin()
+        } else {
+            0.0
+        }
+    };
+    let (mut v0, mut a0) = (s.tie_velocity(), s.tie_acceleration(force(0.0)));
+    let (mut miss, mut norm, mut worst) = (0.0f64, 0.0f64, 0.0f64);
+    for k in 0..n {
+        let t = k as f64 * dt;
+        let (f0, f1) = (force(t), force(t + dt));
+        s.advance(dt, f0, (f1 - f0) / dt).unwrap();
+        let (v1, a1) = (s.tie_velocity(), s.tie_acceleration(f1));
+        let d = (v1 - v0) / dt - 0.5 * (a0 + a1);
+        miss += d * d;
+        norm += 0.25 * (a0 + a1).powi(2);
+        worst = worst.max(d.abs());
+        (v0, a0) = (v1, a1);
+    }
+    let rel = (miss / norm).sqrt();
+    println!(
+        "{n} steps of {dt:.3e} s: RMS miss {rel:.3e} of RMS a {:.2} m/s2, worst {worst:.3} m/s2",
+        (norm / n as f64).sqrt()
+    );
+    assert!(rel < 0.015, "a_tie is not the rate of v_tie: {rel}");
+    assert!(worst < 1.5, "worst miss {worst} m/s2");
+}

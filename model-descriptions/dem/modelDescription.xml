@@ -83,7 +83,7 @@
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 17 -->
-    <ScalarVariable name="a_tie" valueReference="22" description="crosstie acceleration, up positive" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="a_tie" valueReference="22" description="rail-seat acceleration of the crosstie (mean of both seats, rotation included), up positive" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
     <!-- index 18 -->
