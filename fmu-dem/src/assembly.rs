@@ -591,18 +591,24 @@ fn poses_of(world: &World, n: usize) -> Vec<Pose> {
         .collect()
 }
 
-/// Kinetic energy per particle (J) and Σ|F_contact + m g| / Σ|F_contact| over particles.
+/// Kinetic energy per particle (J) and Σ|F_contact + m g| / Σ|F_contact| over the moving
+/// particles among the first `particles` (held ones, [`crate::sim::held_particles`], neither move
+/// nor see their contacts with other held ones).
 pub fn equilibrium_measures(world: &World, particles: usize) -> (f64, f64) {
     let g = world.config().gravity;
-    let (mut num, mut den, mut ke) = (0.0, 0.0, 0.0);
+    let (mut num, mut den, mut ke, mut n) = (0.0, 0.0, 0.0, 0usize);
     for b in 0..particles {
         let p = world.body(b);
+        if p.motion != dem::Motion::Dynamic {
+            continue;
+        }
         let fc = world.contact_force(b);
         num += (fc + g * p.mass).norm();
         den += fc.norm();
         ke += 0.5 * p.mass * world.velocity(b).norm_squared();
+        n += 1;
     }
-    (ke / particles.max(1) as f64, num / den.max(1e-300))
+    (ke / n.max(1) as f64, num / den.max(1e-300))
 }
 
 /// Runs `steps` steps in chunks of at most 500; a chunk that stops with `Unstable` is redone from

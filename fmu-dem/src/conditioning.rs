@@ -156,9 +156,9 @@ pub fn condition_with(
             pulse.amplitude
         )));
     }
-    if spec.hold_beyond.is_some() {
+    if spec.hold_beyond.is_some() && normal_stiffness.is_some() {
         return Err(AssemblyError::Invalid(
-            "conditioning moves every particle (hold_beyond would drop the contacts between held particles from the written state)".into(),
+            "conditioning with held far shoulders keeps their contacts as settled, at the assembly's k_n: re-equilibrate at a new k_n first (without hold_beyond)".into(),
         ));
     }
     let t0 = Instant::now();
@@ -168,6 +168,7 @@ pub fn condition_with(
         a,
         SimOptions {
             normal_stiffness,
+            hold_beyond: spec.hold_beyond,
             ..SimOptions::default()
         },
     )?;
@@ -203,25 +204,52 @@ pub fn condition_with(
             c.wall_time
         ));
         done.push(c);
-        let b = conditioned(&out, &mut sim, pulse, &done, t0)?;
+        let b = conditioned(&out, &mut sim, pulse, &done, t0, spec.hold_beyond)?;
         if after_cycle(&b, &done)? || k == cycles {
             return Ok((b, done));
         }
     }
-    let b = conditioned(&out, &mut sim, pulse, &done, t0)?;
+    let b = conditioned(&out, &mut sim, pulse, &done, t0, spec.hold_beyond)?;
     Ok((b, done))
 }
 
-/// `base` with the rest state of `sim` after the cycles `done` and their report line.
+/// `base` with the rest state of `sim` after the cycles `done` and their report line. With
+/// held far shoulders (`hold_beyond`) the contacts among held particles and between held
+/// particles and the walls, which the held world does not list, are put back from `base`: the
+/// held particles never moved, so those contacts are exactly as settled. Their forces then
+/// belong to no evaluation of the merged lists, so the state asks for a fresh one.
 fn conditioned(
     base: &Assembly,
     sim: &mut Sim,
     pulse: &LoadPulse,
     done: &[Cycle],
     t0: Instant,
+    hold_beyond: Option<f64>,
 ) -> Result<Assembly, AssemblyError> {
     let mut out = base.clone();
     out.state = sim.state_as_settled();
+    if let Some(d) = hold_beyond {
+        let mut held = crate::sim::held_particles(base, d);
+        held.resize(out.state.position.len(), false);
+        let st = &mut out.state;
+        st.pairs.extend(
+            base.state
+                .pairs
+                .iter()
+                .filter(|p| held[p.i as usize] && held[p.j as usize])
+                .cloned(),
+        );
+        st.pairs.sort_by_key(|p| (p.i, p.j));
+        st.wall_pairs.extend(
+            base.state
+                .wall_pairs
+                .iter()
+                .filter(|p| held[p.i as usize])
+                .cloned(),
+        );
+        st.wall_pairs.sort_by_key(|p| (p.i, p.j));
+        st.forces_valid = false;
+    }
     let wall = t0.elapsed().as_secs_f64();
     let per_cycle: Vec<String> = done
         .iter()

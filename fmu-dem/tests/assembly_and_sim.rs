@@ -410,3 +410,70 @@ fn tie_acceleration_is_the_rate_of_the_seat_velocity() {
     assert!(rel < 0.015, "a_tie is not the rate of v_tie: {rel}");
     assert!(worst < 1.5, "worst miss {worst} m/s2");
 }
+
+/// Conditioning with the far shoulders held (`ballast condition --hold-beyond`): the held stones
+/// do not move, their contacts among themselves and with the walls (not listed by the held
+/// world) are written back exactly as settled, and the written assembly, released with every
+/// stone free, is at rest where the conditioning left it.
+#[test]
+fn conditioning_with_held_shoulders_writes_their_contacts_back() {
+    let a = assembly();
+    let pulse = LoadPulse::acela(&a.spec.geometry);
+    let spec = CycleSpec {
+        hold_beyond: Some(0.1),
+        ..CycleSpec::default()
+    };
+    let (b, done) = condition(&a, &pulse, 1, &spec, None, |_| {}).unwrap();
+    assert!(done[0].at_rest, "{:?}", done[0]);
+    let held = dem_unit::sim::held_particles(&a, 0.1);
+    let n_held = held.iter().filter(|&&h| h).count();
+    let is_held = |k: u32| held.get(k as usize).copied().unwrap_or(false);
+    for k in (0..held.len()).filter(|&k| held[k]) {
+        assert_eq!(
+            a.state.position[k], b.state.position[k],
+            "held particle {k} moved"
+        );
+    }
+    let among = |s: &dem::State| {
+        s.pairs
+            .iter()
+            .filter(|p| is_held(p.i) && is_held(p.j))
+            .cloned()
+            .collect::<Vec<_>>()
+    };
+    let walls = |s: &dem::State| {
+        s.wall_pairs
+            .iter()
+            .filter(|p| is_held(p.i))
+            .cloned()
+            .collect::<Vec<_>>()
+    };
+    assert!(!among(&a.state).is_empty());
+    assert!(
+        among(&a.state) == among(&b.state),
+        "held-held contacts changed"
+    );
+    assert!(
+        walls(&a.state) == walls(&b.state),
+        "held-wall contacts changed"
+    );
+    assert!(b
+        .state
+        .pairs
+        .windows(2)
+        .all(|w| (w[0].i, w[0].j) < (w[1].i, w[1].j)));
+    assert!(b
+        .state
+        .wall_pairs
+        .windows(2)
+        .all(|w| (w[0].i, w[0].j) < (w[1].i, w[1].j)));
+    // released, every stone free: at rest to the preparation's thresholds within 20 ms, the
+    // seats still (the pulse's elastic displacement was 1.2 mm)
+    let mut s = Sim::new(Arc::new(b), SimOptions::default()).unwrap();
+    let z0 = s.seat_level();
+    let (rest, ke, ub) = s.settle_to_rest(0.02, 0.3, 0.7).unwrap();
+    let dz = s.seat_level() - z0;
+    println!("{n_held} held; released: at rest {rest}, KE/particle {ke:.2e} J, unbalanced {ub:.4}, seats {dz:+.3e} m");
+    assert!(rest);
+    assert!(dz.abs() < 1e-5, "seats moved {dz} m on release");
+}

@@ -96,6 +96,10 @@ enum Command {
         /// The assembly (and CSV) are written after every cycle either way.
         #[arg(long)]
         max_wall: Option<f64>,
+        /// Hold particles more than this (m) beyond the tie ends fixed during the cycles (the
+        /// unit's hold_beyond); their settled contacts are written back unchanged.
+        #[arg(long)]
+        hold_beyond: Option<f64>,
     },
     /// Half-sine loading for several k_n; fits support stiffness vs k_n; picks k_n for a target.
     Calibrate {
@@ -265,7 +269,13 @@ fn main() -> Result<()> {
             out,
             csv,
             max_wall,
+            hold_beyond,
         } => {
+            if let Some(d) = hold_beyond {
+                if d.is_nan() || d < 0.0 {
+                    bail!("--hold-beyond must be a distance >= 0 in metres, got {d}");
+                }
+            }
             if let Some(m) = max_wall {
                 if m.is_nan() || m < 0.0 {
                     bail!("--max-wall must be a number of seconds >= 0, got {m}");
@@ -280,7 +290,10 @@ fn main() -> Result<()> {
                 a.time_step
             );
             let t = Instant::now();
-            let spec = conditioning::CycleSpec::default();
+            let spec = conditioning::CycleSpec {
+                hold_beyond,
+                ..conditioning::CycleSpec::default()
+            };
             let out = out.unwrap_or(assembly);
             let limit = max_wall.unwrap_or(f64::INFINITY);
             // written after every cycle: an interrupted conditioning keeps the cycles it did
