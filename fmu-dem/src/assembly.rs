@@ -1314,10 +1314,14 @@ impl Assembly {
             add_plate(&mut w, sg, &self.spec.geometry).map_err(eng("rebuild"))?;
         }
         w.restore(self.state.clone()).map_err(eng("restore"))?;
-        if contact != self.spec.contact || time_step != self.time_step {
-            // forces at the stored configuration with the new law (prepare() runs again)
+        let new_law = contact != self.spec.contact || time_step != self.time_step;
+        if new_law {
             w.set_contact_table(ContactTable::uniform(1, contact))
                 .map_err(eng("contact law"))?;
+        }
+        if new_law || !self.state.forces_valid {
+            // forces at the stored configuration (prepare() runs again): with a new law, or for a
+            // state whose lists were merged (conditioning with held particles)
             w.initialize().map_err(eng("contact law"))?;
         }
         Ok(w)

@@ -470,6 +470,14 @@ fn conditioning_with_held_shoulders_writes_their_contacts_back() {
     // released, every stone free: at rest to the preparation's thresholds within 20 ms, the
     // seats still (the pulse's elastic displacement was 1.2 mm)
     let mut s = Sim::new(Arc::new(b), SimOptions::default()).unwrap();
+    // the merged lists are evaluated afresh on loading: the tie's weight rests on the ballast
+    let w = s.engine().unwrap();
+    let weight = -w.body(a.tie()).mass * w.config().gravity.z;
+    assert!(
+        (s.reaction() / weight - 1.0).abs() < 0.02,
+        "reaction {} N vs weight {weight} N",
+        s.reaction()
+    );
     let z0 = s.seat_level();
     let (rest, ke, ub) = s.settle_to_rest(0.02, 0.3, 0.7).unwrap();
     let dz = s.seat_level() - z0;
