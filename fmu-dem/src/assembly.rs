@@ -953,7 +953,7 @@ impl Assembly {
                     rng: rng.state(),
                     state: world.clone_state(),
                     log: log.to_vec(),
-                    wall_time: before + start.elapsed().as_secs_f64(),
+                    wall_time: wall(&start),
                 }
                 .write(c)?;
             }
@@ -1322,7 +1322,7 @@ impl Assembly {
         if new_law || !self.state.forces_valid {
             // forces at the stored configuration (prepare() runs again): with a new law, or for a
             // state whose lists were merged (conditioning with held particles)
-            w.initialize().map_err(eng("contact law"))?;
+            w.initialize().map_err(eng("force evaluation"))?;
         }
         Ok(w)
     }

@@ -806,7 +806,7 @@ pub fn resolve_placeholders(value: &str, out_dir: &Path) -> Result<String, Strin
             let name = &after[..close];
             let ident =
                 !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
-            if ident && name != &OUT_DIR[1..OUT_DIR.len() - 1] {
+            if ident && &rest[open..open + close + 2] != OUT_DIR {
                 return Err(format!(
                     "unknown placeholder '{{{name}}}'; the only one in parameter strings is '{OUT_DIR}' (the run's output folder)"
                 ));

@@ -9,7 +9,7 @@
 
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
-use dem_unit::assembly::{Assembly, PrepSpec};
+use dem_unit::assembly::{Assembly, AssemblyError, PrepSpec};
 use dem_unit::calibration::{self, LoadPulse};
 use dem_unit::conditioning;
 use dem_unit::sim::{Sim, SimOptions};
@@ -202,11 +202,7 @@ fn main() -> Result<()> {
                 }
                 spec.lift_height = h;
             }
-            if let Some(m) = max_wall {
-                if m.is_nan() || m < 0.0 {
-                    bail!("--max-wall must be a number of seconds >= 0, got {m}");
-                }
-            }
+            non_negative("--max-wall", max_wall, "s")?;
             // every lift and the compaction leave a checkpoint: an interrupted or stopped
             // preparation continues from it when the same command runs again
             let checkpoint = out.with_extension("checkpoint");
@@ -271,16 +267,8 @@ fn main() -> Result<()> {
             max_wall,
             hold_beyond,
         } => {
-            if let Some(d) = hold_beyond {
-                if d.is_nan() || d < 0.0 {
-                    bail!("--hold-beyond must be a distance >= 0 in metres, got {d}");
-                }
-            }
-            if let Some(m) = max_wall {
-                if m.is_nan() || m < 0.0 {
-                    bail!("--max-wall must be a number of seconds >= 0, got {m}");
-                }
-            }
+            non_negative("--hold-beyond", hold_beyond, "m")?;
+            non_negative("--max-wall", max_wall, "s")?;
             let a = Assembly::read(&assembly)?;
             let mut pulse = LoadPulse::acela(&a.spec.geometry);
             pulse.amplitude = amplitude.unwrap_or(factor * pulse.amplitude);
@@ -297,18 +285,20 @@ fn main() -> Result<()> {
             let out = out.unwrap_or(assembly);
             let limit = max_wall.unwrap_or(f64::INFINITY);
             // written after every cycle: an interrupted conditioning keeps the cycles it did
-            let save = |b: &Assembly, done: &[conditioning::Cycle]| -> Result<()> {
+            let save = |b: &Assembly, done: &[conditioning::Cycle]| -> Result<(), AssemblyError> {
                 b.write(&out)?;
                 if let Some(p) = &csv {
-                    if let Some(d) = p.parent() {
-                        std::fs::create_dir_all(d)?;
+                    let file_err = |e: std::io::Error| AssemblyError::File {
+                        path: p.display().to_string(),
+                        message: e.to_string(),
+                    };
+                    if let Some(d) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
+                        std::fs::create_dir_all(d).map_err(file_err)?;
                     }
-                    std::fs::write(p, cycles_csv(done))
-                        .with_context(|| format!("writing {}", p.display()))?;
+                    std::fs::write(p, cycles_csv(done)).map_err(file_err)?;
                 }
                 Ok(())
             };
-            let mut failed = None;
             let (b, done) = conditioning::condition_with(
                 &a,
                 &pulse,
@@ -316,17 +306,8 @@ fn main() -> Result<()> {
                 &spec,
                 kn,
                 |s| eprintln!("[{:8.1} s] {s}", t.elapsed().as_secs_f64()),
-                |b, done| match save(b, done) {
-                    Ok(()) => Ok(t.elapsed().as_secs_f64() >= limit),
-                    Err(e) => {
-                        failed = Some(e);
-                        Ok(true)
-                    }
-                },
+                |b, done| save(b, done).map(|()| t.elapsed().as_secs_f64() >= limit),
             )?;
-            if let Some(e) = failed {
-                return Err(e.context("writing the conditioned assembly"));
-            }
             if done.is_empty() {
                 save(&b, &done)?;
             }
@@ -612,4 +593,12 @@ fn cycles_csv(done: &[conditioning::Cycle]) -> String {
         ));
     }
     text
+}
+
+/// Refuses a flag value that is NaN or negative, naming the flag and its unit.
+fn non_negative(flag: &str, value: Option<f64>, unit: &str) -> Result<()> {
+    match value {
+        Some(v) if v.is_nan() || v < 0.0 => bail!("{flag} must be >= 0 ({unit}), got {v}"),
+        _ => Ok(()),
+    }
 }
