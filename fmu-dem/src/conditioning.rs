@@ -78,6 +78,23 @@ impl Cycle {
     }
 }
 
+/// Whether the last `window` cycles of `done` are shaken down: the magnitude of their mean
+/// permanent settlement is at most `ratio` × their mean elastic displacement. A single cycle's
+/// settlement scatters (contacts slip one way or the other), so the test averages over a window.
+/// On the shipped small box (`results/conditioning.csv`) window 10, ratio 0.02 first holds after
+/// cycle 44 (test), where the settlement per cycle had visibly levelled off. `false` while fewer
+/// than `window` cycles are done.
+pub fn shaken_down(done: &[Cycle], window: usize, ratio: f64) -> bool {
+    if window == 0 || done.len() < window {
+        return false;
+    }
+    let last = &done[done.len() - window..];
+    let n = window as f64;
+    let permanent = last.iter().map(|c| c.permanent).sum::<f64>() / n;
+    let elastic = last.iter().map(|c| c.elastic()).sum::<f64>() / n;
+    permanent.abs() <= ratio * elastic
+}
+
 /// Runs one load cycle on `sim` (see the module documentation); the rest state at its end is
 /// taken as the simulation's new reference.
 pub fn load_cycle(
@@ -271,4 +288,55 @@ fn conditioned(
         out.report.settled = last.at_rest;
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cycle(peak: f64, permanent: f64) -> Cycle {
+        Cycle {
+            peak_force: 1.0,
+            peak_displacement: peak,
+            permanent,
+            at_rest: true,
+            wall_time: 0.0,
+        }
+    }
+
+    #[test]
+    fn shaken_down_needs_a_full_window_of_small_mean_settlement() {
+        // settling: 0.5 mm per cycle on 4 mm elastic (12.5 %), then ±0.05 mm scatter around zero
+        let mut done: Vec<Cycle> = (0..5).map(|_| cycle(4.5e-3, -0.5e-3)).collect();
+        assert!(!shaken_down(&done, 3, 0.02));
+        for k in 0..4 {
+            let p = if k % 2 == 0 { -0.05e-3 } else { 0.04e-3 };
+            done.push(cycle(4.0e-3 - p, p));
+        }
+        // last 3: +0.04, −0.05, +0.04 mm → mean +0.01 mm, 0.25 % of the 4 mm elastic part
+        assert!(shaken_down(&done, 3, 0.0026));
+        assert!(!shaken_down(&done, 3, 0.0024));
+        // a window reaching back into the settling cycles fails
+        assert!(!shaken_down(&done, 6, 0.02));
+        assert!(!shaken_down(&done, 0, 1.0));
+        assert!(!shaken_down(&done, 10, 1.0));
+    }
+
+    #[test]
+    fn the_shipped_small_box_shakes_down_after_44_cycles() {
+        let csv = include_str!("../results/conditioning.csv");
+        let done: Vec<Cycle> = csv
+            .lines()
+            .skip(1)
+            .map(|l| {
+                let f: Vec<f64> = l.split(',').take(4).map(|x| x.parse().unwrap()).collect();
+                cycle(f[2], f[3])
+            })
+            .collect();
+        assert_eq!(done.len(), 84);
+        let first = (1..=done.len()).find(|&k| shaken_down(&done[..k], 10, 0.02));
+        assert_eq!(first, Some(44));
+        // and it stays shaken down over the next cycles
+        assert!((44..=done.len()).all(|k| shaken_down(&done[..k], 10, 0.05)));
+    }
 }

@@ -100,6 +100,14 @@ enum Command {
         /// unit's hold_beyond); their settled contacts are written back unchanged.
         #[arg(long)]
         hold_beyond: Option<f64>,
+        /// Stop once shaken down: the mean permanent settlement of the last --window cycles of
+        /// this run is at most this fraction of their mean elastic displacement (0.02: the
+        /// small box after 44 cycles).
+        #[arg(long)]
+        until_shaken_down: Option<f64>,
+        /// Cycles averaged by --until-shaken-down.
+        #[arg(long, default_value_t = 10)]
+        window: usize,
     },
     /// Half-sine loading for several k_n; fits support stiffness vs k_n; picks k_n for a target.
     Calibrate {
@@ -266,9 +274,15 @@ fn main() -> Result<()> {
             csv,
             max_wall,
             hold_beyond,
+            until_shaken_down,
+            window,
         } => {
             non_negative("--hold-beyond", hold_beyond, "m")?;
             non_negative("--max-wall", max_wall, "s")?;
+            non_negative("--until-shaken-down", until_shaken_down, "-")?;
+            if until_shaken_down.is_some() && window == 0 {
+                bail!("--window must be at least 1 cycle");
+            }
             let a = Assembly::read(&assembly)?;
             let mut pulse = LoadPulse::acela(&a.spec.geometry);
             pulse.amplitude = amplitude.unwrap_or(factor * pulse.amplitude);
@@ -306,7 +320,19 @@ fn main() -> Result<()> {
                 &spec,
                 kn,
                 |s| eprintln!("[{:8.1} s] {s}", t.elapsed().as_secs_f64()),
-                |b, done| save(b, done).map(|()| t.elapsed().as_secs_f64() >= limit),
+                |b, done| {
+                    save(b, done)?;
+                    if let Some(r) =
+                        until_shaken_down.filter(|&r| conditioning::shaken_down(done, window, r))
+                    {
+                        eprintln!(
+                            "shaken down after cycle {}: mean permanent settlement of the last {window} cycles within {r} of their mean elastic displacement",
+                            done.len()
+                        );
+                        return Ok(true);
+                    }
+                    Ok(t.elapsed().as_secs_f64() >= limit)
+                },
             )?;
             if done.is_empty() {
                 save(&b, &done)?;
@@ -318,10 +344,13 @@ fn main() -> Result<()> {
                 out.display(),
                 t.elapsed().as_secs_f64(),
                 if done.len() < cycles {
-                    format!(
-                        "; stopped after {} of {cycles} cycles (--max-wall)",
-                        done.len()
-                    )
+                    let why = match until_shaken_down {
+                        Some(r) if conditioning::shaken_down(&done, window, r) => {
+                            "--until-shaken-down"
+                        }
+                        _ => "--max-wall",
+                    };
+                    format!("; stopped after {} of {cycles} cycles ({why})", done.len())
                 } else {
                     String::new()
                 }
