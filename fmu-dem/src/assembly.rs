@@ -415,11 +415,26 @@ fn footprint_top(shapes: &[LibraryShape], g: &Geometry, p: &Particle, q: &Pose) 
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// Seats the crosstie (level, centred) with its bottom at `tie_bottom` + 2 mm (raised in 5 mm steps
-/// while a particle still cuts into it) on the particles at `poses`, settles it under the seating
-/// load with full friction and preparation damping, removes the load and settles under the tie's
-/// weight with the dynamic contact law, then takes one undamped step. Returns the world and
-/// (settled, KE per particle, unbalanced ratio).
+/// Contact law of the seating: the assembly's, with the preparation's damping ratio.
+fn seating_contact(spec: &PrepSpec) -> ContactParams {
+    ContactParams {
+        damping_ratio: spec.preparation_damping,
+        ..spec.contact
+    }
+}
+
+/// The seating load `f` (N) split over both rail seats, on the tie's top face.
+fn seating_loads(g: &Geometry, f: f64) -> [dem::PointLoad; 2] {
+    let half = 0.5 * f;
+    [-g.rail_seat, g.rail_seat].map(|x| dem::PointLoad {
+        point: Vec3::new(x, 0.0, 0.5 * g.tie_height),
+        force: Vec3::new(0.0, 0.0, -half),
+    })
+}
+
+/// Seats the crosstie (level, centred) with its bottom at `tie_bottom` + 2 mm (raised in 5 mm
+/// steps while a particle still cuts into it) on the particles at `poses` and settles it under
+/// the seating load with full friction, the preparation's damping ratio and local damping.
 #[allow(clippy::too_many_arguments)]
 fn seat_tie(
     spec: &PrepSpec,
@@ -430,25 +445,20 @@ fn seat_tie(
     walls: &[Wall],
     tie_bottom: f64,
     say: &mut dyn FnMut(String),
-) -> Result<(World, bool, f64, f64), AssemblyError> {
+) -> Result<World, AssemblyError> {
     let g = spec.geometry;
-    let tie_half = Vec3::new(0.5 * g.tie_length, 0.5 * g.tie_width, 0.5 * g.tie_height);
     let n = particles.len();
     let mut tie_pose = Pose {
-        position: Vec3::new(0.0, 0.0, tie_bottom + tie_half.z + 0.002),
+        position: Vec3::new(0.0, 0.0, tie_bottom + 0.5 * g.tie_height + 0.002),
         orientation: dem::Quat::IDENTITY,
         velocity: Vec3::ZERO,
-    };
-    let seat_contact = ContactParams {
-        damping_ratio: spec.preparation_damping,
-        ..spec.contact
     };
     let tie = n;
     let mut raised = 0;
     let mut world = loop {
         let mut w = build_world(
             config,
-            seat_contact,
+            seating_contact(spec),
             shapes,
             particles,
             poses,
@@ -470,46 +480,83 @@ fn seat_tie(
     world
         .set_local_damping(spec.local_damping)
         .map_err(eng("seating"))?;
-    let seat = |f: f64| {
-        let half = 0.5 * f;
-        [
-            dem::PointLoad {
-                point: Vec3::new(-g.rail_seat, 0.0, tie_half.z),
-                force: Vec3::new(0.0, 0.0, -half),
-            },
-            dem::PointLoad {
-                point: Vec3::new(g.rail_seat, 0.0, tie_half.z),
-                force: Vec3::new(0.0, 0.0, -half),
-            },
-        ]
-    };
     world
-        .set_point_loads(tie, &seat(spec.seating_load))
+        .set_point_loads(tie, &seating_loads(&g, spec.seating_load))
         .map_err(eng("seating"))?;
     let (_, ke, ub) =
         settle_until(&mut world, n, spec, spec.max_settle_time, 0.05).map_err(eng("seating"))?;
     say(format!(
         "seating under {:.0} N (raised {raised} × 5 mm): tie bottom at z = {:.4} m, KE/particle {ke:.2e} J, unbalanced {ub:.3}",
         spec.seating_load,
-        world.position(tie).z - tie_half.z
+        world.position(tie).z - 0.5 * g.tie_height
     ));
-    // final settling under the tie's own weight with the dynamic contact law
+    Ok(world)
+}
+
+/// The world `seat_tie` left, rebuilt from a checkpoint's `state`: the same bodies, contact law,
+/// local damping and seating load, so that the preparation continues bit for bit.
+fn seated_world(
+    spec: &PrepSpec,
+    config: SimConfig,
+    shapes: &[LibraryShape],
+    particles: &[Particle],
+    walls: &[Wall],
+    state: State,
+) -> Result<World, AssemblyError> {
+    let g = spec.geometry;
+    let at = |b: usize| Pose {
+        position: state.position[b],
+        orientation: dem::Quat::IDENTITY,
+        velocity: Vec3::ZERO,
+    };
+    let poses: Vec<Pose> = (0..particles.len()).map(at).collect();
+    let mut world = build_world(
+        config,
+        seating_contact(spec),
+        shapes,
+        particles,
+        &poses,
+        spec.density,
+        &g,
+        walls,
+        Some(at(particles.len())),
+    )
+    .map_err(eng("resume"))?;
+    world
+        .set_local_damping(spec.local_damping)
+        .map_err(eng("resume"))?;
+    world
+        .set_point_loads(particles.len(), &seating_loads(&g, spec.seating_load))
+        .map_err(eng("resume"))?;
+    world.restore(state).map_err(eng("resume"))?;
+    Ok(world)
+}
+
+/// Final settling of a seated box (`n` particles, the tie after them) under the tie's own
+/// weight with the dynamic contact law; returns (settled, KE per particle, unbalanced ratio).
+fn settle_tie(
+    spec: &PrepSpec,
+    world: &mut World,
+    n: usize,
+    say: &mut dyn FnMut(String),
+) -> Result<(bool, f64, f64), AssemblyError> {
+    let tie = n;
     world.set_point_loads(tie, &[]).map_err(eng("settling"))?;
     world
         .set_contact_table(ContactTable::uniform(1, spec.contact))
         .map_err(eng("settling"))?;
     let (settled, ke, ub) =
-        settle_until(&mut world, n, spec, spec.max_settle_time, 0.05).map_err(eng("settling"))?;
+        settle_until(world, n, spec, spec.max_settle_time, 0.05).map_err(eng("settling"))?;
     say(format!(
         "settled = {settled}: KE/particle {ke:.2e} J (limit {:.0e}), unbalanced {ub:.4} (limit {}), tie bottom z = {:.4} m",
         spec.kinetic_energy_per_particle,
         spec.unbalanced_ratio,
-        world.position(tie).z - tie_half.z
+        world.position(tie).z - 0.5 * spec.geometry.tie_height
     ));
     world.set_local_damping(0.0).map_err(eng("settling"))?;
     // one undamped step so that the stored forces belong to the dynamic law
     world.run(1).map_err(eng("settling"))?;
-    Ok((world, settled, ke, ub))
+    Ok((settled, ke, ub))
 }
 
 /// Adds the base plate of `sg` (after the tie): a cuboid of the box's plan less 1 mm at each
@@ -677,8 +724,12 @@ fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
 /// First bytes of a preparation checkpoint file.
 const CHECKPOINT_MAGIC: &[u8; 16] = b"FMU-DEM-PREP-CKP";
 
+/// Layout version of preparation checkpoints (3: the seating phase is checkpointed too).
+const CHECKPOINT_VERSION: u32 = 3;
+
 /// Where a stopped preparation stands ([`Assembly::prepare_resumable`]): the engine state after
-/// the last completed lift (or the compaction) and what is needed to continue exactly.
+/// the last completed lift (or the compaction, or the seating) and what is needed to continue
+/// exactly.
 #[derive(Serialize, Deserialize)]
 struct PrepCheckpoint {
     spec: PrepSpec,
@@ -689,19 +740,29 @@ struct PrepCheckpoint {
     state: State,
     log: Vec<String>,
     wall_time: f64,
+    /// After the seating: the particles kept by the shoulder shaping (the state's bodies, the
+    /// tie after them) and how many were generated.
+    seated: Option<Seated>,
+}
+
+/// The shaped and seated box of a checkpoint.
+#[derive(Serialize, Deserialize)]
+struct Seated {
+    particles: Vec<Particle>,
+    generated: usize,
 }
 
 impl PrepCheckpoint {
     fn write(&self, path: &std::path::Path) -> Result<(), AssemblyError> {
-        write_framed(path, CHECKPOINT_MAGIC, self)
+        write_framed(path, CHECKPOINT_MAGIC, CHECKPOINT_VERSION, self)
     }
 
     fn read(path: &std::path::Path) -> Result<Self, AssemblyError> {
         let (v, body) = read_framed(path, CHECKPOINT_MAGIC, "a preparation checkpoint")?;
-        if v != FORMAT_VERSION {
+        if v != CHECKPOINT_VERSION {
             return Err(file_error(
                 path,
-                format!("checkpoint format version {v}, this build reads {FORMAT_VERSION}; remove it to start afresh"),
+                format!("checkpoint format version {v}, this build reads {CHECKPOINT_VERSION}; remove it to start afresh"),
             ));
         }
         postcard::from_bytes(&body).map_err(|e| file_error(path, format!("corrupt body: {e}")))
@@ -715,17 +776,18 @@ fn file_error(path: &std::path::Path, message: String) -> AssemblyError {
     }
 }
 
-/// Writes `value` as one of our files: 16-byte `magic`, format version (u32 little endian),
+/// Writes `value` as one of our files: 16-byte `magic`, format `version` (u32 little endian),
 /// postcard body, through [`write_atomic`].
 fn write_framed<T: Serialize>(
     path: &std::path::Path,
     magic: &[u8; 16],
+    version: u32,
     value: &T,
 ) -> Result<(), AssemblyError> {
     let body = postcard::to_stdvec(value).map_err(|e| file_error(path, e.to_string()))?;
     let mut bytes = Vec::with_capacity(body.len() + 20);
     bytes.extend_from_slice(magic);
-    bytes.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    bytes.extend_from_slice(&version.to_le_bytes());
     bytes.extend_from_slice(&body);
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| file_error(path, e.to_string()))?;
@@ -811,7 +873,7 @@ impl Assembly {
                     .collect()
             })
             .collect();
-        let mut particles: Vec<Particle> = sizes
+        let particles: Vec<Particle> = sizes
             .iter()
             .map(|&d| {
                 let c = pick_class(classes, &mut rng);
@@ -892,6 +954,7 @@ impl Assembly {
         let mut compacted = false;
         let mut before = 0.0;
         let mut phases = 0;
+        let mut seated: Option<(World, Seated)> = None;
         if let Some(c) = checkpoint.filter(|p| p.exists()) {
             let cp = PrepCheckpoint::read(c)?;
             if cp.spec != *spec {
@@ -902,35 +965,44 @@ impl Assembly {
                     cp.spec.size_scale
                 )));
             }
-            let poses: Vec<Pose> = (0..cp.placed)
-                .map(|b| Pose {
-                    position: cp.state.position[b],
-                    orientation: dem::Quat::IDENTITY,
-                    velocity: Vec3::ZERO,
-                })
-                .collect();
-            world = build_world(
-                config,
-                prep_contact,
-                &shapes,
-                &particles[..cp.placed],
-                &poses,
-                spec.density,
-                &g,
-                &walls,
-                None,
-            )
-            .map_err(eng("resume"))?;
-            world.restore(cp.state).map_err(eng("resume"))?;
             (placed, lift, compacted, before) = (cp.placed, cp.lifts, cp.compacted, cp.wall_time);
             rng = Rng::new(cp.rng);
             log = cp.log;
+            let t = cp.state.time;
+            if let Some(se) = cp.seated {
+                let w = seated_world(spec, config, &shapes, &se.particles, &walls, cp.state)?;
+                seated = Some((w, se));
+            } else {
+                let poses: Vec<Pose> = (0..cp.placed)
+                    .map(|b| Pose {
+                        position: cp.state.position[b],
+                        orientation: dem::Quat::IDENTITY,
+                        velocity: Vec3::ZERO,
+                    })
+                    .collect();
+                world = build_world(
+                    config,
+                    prep_contact,
+                    &shapes,
+                    &particles[..cp.placed],
+                    &poses,
+                    spec.density,
+                    &g,
+                    &walls,
+                    None,
+                )
+                .map_err(eng("resume"))?;
+                world.restore(cp.state).map_err(eng("resume"))?;
+            }
             say(
                 format!(
-                    "resumed from {} after lift {lift}{} ({placed} particles, t = {:.3} s, {before:.1} s wall before)",
+                    "resumed from {} after lift {lift}{} ({placed} particles, t = {t:.3} s, {before:.1} s wall before)",
                     c.display(),
-                    if compacted { " and the compaction" } else { "" },
-                    world.time()
+                    match (compacted, seated.is_some()) {
+                        (_, true) => ", the compaction and the seating",
+                        (true, false) => " and the compaction",
+                        _ => "",
+                    },
                 ),
                 &mut log,
             );
@@ -942,7 +1014,8 @@ impl Assembly {
                               lift: usize,
                               compacted: bool,
                               rng: &Rng,
-                              log: &[String]|
+                              log: &[String],
+                              seated: Option<Seated>|
          -> Result<bool, AssemblyError> {
             if let Some(c) = checkpoint {
                 PrepCheckpoint {
@@ -954,6 +1027,7 @@ impl Assembly {
                     state: world.clone_state(),
                     log: log.to_vec(),
                     wall_time: wall(&start),
+                    seated,
                 }
                 .write(c)?;
             }
@@ -1039,7 +1113,7 @@ impl Assembly {
                 ),
                 &mut log,
             );
-            if phase_done(&world, placed, lift, false, &rng, &log)? {
+            if phase_done(&world, placed, lift, false, &rng, &log, None)? {
                 return Ok(None);
             }
         }
@@ -1057,44 +1131,65 @@ impl Assembly {
                 ),
                 &mut log,
             );
-            if phase_done(&world, placed, lift, true, &rng, &log)? {
+            if phase_done(&world, placed, lift, true, &rng, &log, None)? {
                 return Ok(None);
             }
         }
-        // shoulder shaping and the tie pocket: keep particles below the target surface and
-        // particles with no vertex inside the tie's footprint above its design bottom
-        let poses = poses_of(&world, placed);
-        let mut keep_p = Vec::new();
-        let mut keep_q = Vec::new();
-        let mut tie_bottom = g.depth_below_tie;
-        for (p, q) in particles.iter().zip(&poses) {
-            let x = q.position;
-            let top = footprint_top(&shapes, &g, p, q);
-            if x.z <= g.surface(x.x) && top <= g.depth_below_tie {
-                keep_p.push(*p);
-                keep_q.push(*q);
-                tie_bottom = tie_bottom.max(top);
+        let (mut world, particles, generated) = match seated {
+            Some((w, se)) => (w, se.particles, se.generated),
+            None => {
+                // shoulder shaping and the tie pocket: keep particles below the target surface
+                // and particles with no vertex inside the tie's footprint above its design bottom
+                let poses = poses_of(&world, placed);
+                let mut keep_p = Vec::new();
+                let mut keep_q = Vec::new();
+                let mut tie_bottom = g.depth_below_tie;
+                for (p, q) in particles.iter().zip(&poses) {
+                    let x = q.position;
+                    let top = footprint_top(&shapes, &g, p, q);
+                    if x.z <= g.surface(x.x) && top <= g.depth_below_tie {
+                        keep_p.push(*p);
+                        keep_q.push(*q);
+                        tie_bottom = tie_bottom.max(top);
+                    }
+                }
+                let generated = particles.len();
+                say(
+                    format!(
+                        "shoulder shaping and tie pocket: {} of {generated} particles kept",
+                        keep_p.len()
+                    ),
+                    &mut log,
+                );
+                // seat the crosstie and settle under the seating load
+                let mut lines = Vec::new();
+                let w = seat_tie(
+                    spec,
+                    config,
+                    &shapes,
+                    &keep_p,
+                    &keep_q,
+                    &walls,
+                    tie_bottom,
+                    &mut |l| lines.push(l),
+                )?;
+                for l in lines {
+                    say(l, &mut log);
+                }
+                let se = Seated {
+                    particles: keep_p.clone(),
+                    generated,
+                };
+                if phase_done(&w, placed, lift, true, &rng, &log, Some(se))? {
+                    return Ok(None);
+                }
+                (w, keep_p, generated)
             }
-        }
-        let generated = particles.len();
-        particles = keep_p;
+        };
         let n = particles.len();
-        say(
-            format!("shoulder shaping and tie pocket: {n} of {generated} particles kept"),
-            &mut log,
-        );
-        // seat the crosstie, settle under the seating load, then under its weight
+        // final settling under the tie's own weight
         let mut lines = Vec::new();
-        let (world, settled, ke, ub) = seat_tie(
-            spec,
-            config,
-            &shapes,
-            &particles,
-            &keep_q,
-            &walls,
-            tie_bottom,
-            &mut |l| lines.push(l),
-        )?;
+        let (settled, ke, ub) = settle_tie(spec, &mut world, n, &mut |l| lines.push(l))?;
         for l in lines {
             say(l, &mut log);
         }
@@ -1330,7 +1425,7 @@ impl Assembly {
     /// Writes the assembly: 16-byte magic, format version (u32 little endian), postcard body
     /// (through `<path>.partial`, so an interrupted write keeps the previous file).
     pub fn write(&self, path: &std::path::Path) -> Result<(), AssemblyError> {
-        write_framed(path, MAGIC, self)
+        write_framed(path, MAGIC, FORMAT_VERSION, self)
     }
 
     /// Reads an assembly written by [`Assembly::write`]; refuses other files and versions.

@@ -1,7 +1,7 @@
 //! Preparation of a micro assembly (small box, sizes × 2.4: ≈ 90 particles, ≈ 15 s): it settles,
-//! the crosstie sits near its design level, and a run stopped after its first lift and after the
-//! compaction, resumed each time from its checkpoint file, ends identical to an uninterrupted run
-//! from the same seed.
+//! the crosstie sits near its design level, and a run stopped after every phase (each lift, the
+//! compaction, the seating), resumed each time from its checkpoint file, ends identical to an
+//! uninterrupted run from the same seed.
 
 use dem_unit::assembly::{Assembly, PrepSpec};
 
@@ -32,22 +32,26 @@ fn micro_preparation_settles_and_is_deterministic() {
                 .unwrap_err()
                 .to_string();
             assert!(e.contains("belongs to another preparation"), "{e}");
-            assert!(
-                Assembly::prepare_resumable(&micro(), Some(&ck), once, |_| {})
-                    .unwrap()
-                    .is_none()
-            );
+            // then stopped after every further phase until it ends
             let mut log = Vec::new();
-            let b = Assembly::prepare_resumable(
-                &micro(),
-                Some(&ck),
-                |_| false,
-                |l| log.push(l.to_string()),
-            )
-            .unwrap()
-            .expect("not stopped");
+            let mut stops = 1;
+            let b = loop {
+                log.clear();
+                match Assembly::prepare_resumable(&micro(), Some(&ck), once, |l| {
+                    log.push(l.to_string())
+                })
+                .unwrap()
+                {
+                    Some(b) => break b,
+                    None => stops += 1,
+                }
+                assert!(stops < 50, "the preparation never ends");
+            };
+            // lifts, the compaction and the seating: the last call resumed after the seating
+            assert!(stops >= 3, "{stops} stops");
             assert!(
-                log.iter().any(|l| l.starts_with("resumed from")),
+                log.iter().any(|l| l.starts_with("resumed from")
+                    && l.contains("the compaction and the seating")),
                 "{log:#?}"
             );
             b
