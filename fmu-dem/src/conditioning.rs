@@ -78,6 +78,57 @@ impl Cycle {
     }
 }
 
+/// Header of the cycles CSV ([`cycles_csv`]).
+const CSV_HEADER: &str = "cycle,peak_force_N,peak_displacement_m,permanent_displacement_m,elastic_displacement_m,secant_stiffness_N_per_m,at_rest,wall_s";
+
+/// The cycles as CSV, one row per cycle numbered from 1 (`ballast condition --csv`): the
+/// measured values and the derived elastic displacement and secant stiffness per rail seat.
+pub fn cycles_csv(done: &[Cycle]) -> String {
+    let mut text = format!("{CSV_HEADER}\n");
+    for (k, c) in done.iter().enumerate() {
+        text.push_str(&format!(
+            "{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{:.2}\n",
+            k + 1,
+            c.peak_force,
+            c.peak_displacement,
+            c.permanent,
+            c.elastic(),
+            c.stiffness(),
+            c.at_rest,
+            c.wall_time
+        ));
+    }
+    text
+}
+
+/// The cycles of a CSV written by [`cycles_csv`] (to continue a conditioning's record); an error
+/// names the line that does not parse.
+pub fn read_cycles_csv(text: &str) -> Result<Vec<Cycle>, String> {
+    let mut lines = text.lines();
+    if lines.next() != Some(CSV_HEADER) {
+        return Err("not a conditioning CSV (its first line is not the cycles header)".into());
+    }
+    lines
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+        .map(|(k, l)| {
+            let bad = |what: &str| format!("line {}: {what}: {l}", k + 2);
+            let f: Vec<&str> = l.split(',').collect();
+            if f.len() != 8 || f[0] != (k + 1).to_string() {
+                return Err(bad("expected 8 fields, numbered in order"));
+            }
+            let num = |i: usize| f[i].parse::<f64>().map_err(|_| bad("not a number"));
+            Ok(Cycle {
+                peak_force: num(1)?,
+                peak_displacement: num(2)?,
+                permanent: num(3)?,
+                at_rest: f[6].parse().map_err(|_| bad("at_rest is not true/false"))?,
+                wall_time: num(7)?,
+            })
+        })
+        .collect()
+}
+
 /// Whether the last `window` cycles of `done` are shaken down: the magnitude of their mean
 /// permanent settlement is at most `ratio` × their mean elastic displacement. A single cycle's
 /// settlement scatters (contacts slip one way or the other), so the test averages over a window.
@@ -323,16 +374,31 @@ mod tests {
     }
 
     #[test]
-    fn the_shipped_small_box_shakes_down_after_44_cycles() {
+    fn cycles_csv_reads_back_what_it_wrote() {
         let csv = include_str!("../results/conditioning.csv");
-        let done: Vec<Cycle> = csv
-            .lines()
-            .skip(1)
-            .map(|l| {
-                let f: Vec<f64> = l.split(',').take(4).map(|x| x.parse().unwrap()).collect();
-                cycle(f[2], f[3])
-            })
-            .collect();
+        let done = read_cycles_csv(csv).unwrap();
+        assert_eq!(done.len(), 84);
+        // the measured columns come back as written (the derived ones are recomputed from them)
+        assert_eq!(read_cycles_csv(&cycles_csv(&done)).unwrap(), done);
+        let measured = |t: &str| -> Vec<String> {
+            t.lines()
+                .map(|l| {
+                    let f: Vec<&str> = l.split(',').collect();
+                    [0, 1, 2, 3, 6, 7].map(|i| f[i]).join(",")
+                })
+                .collect()
+        };
+        assert_eq!(measured(&cycles_csv(&done)), measured(csv));
+        assert!(read_cycles_csv("cycle,x\n")
+            .unwrap_err()
+            .contains("not a conditioning CSV"));
+        let broken = csv.replacen("\n2,", "\n3,", 1);
+        assert!(read_cycles_csv(&broken).unwrap_err().starts_with("line 3:"));
+    }
+
+    #[test]
+    fn the_shipped_small_box_shakes_down_after_44_cycles() {
+        let done = read_cycles_csv(include_str!("../results/conditioning.csv")).unwrap();
         assert_eq!(done.len(), 84);
         let first = (1..=done.len()).find(|&k| shaken_down(&done[..k], 10, 0.02));
         assert_eq!(first, Some(44));

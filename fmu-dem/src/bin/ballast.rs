@@ -92,6 +92,11 @@ enum Command {
         /// CSV of the cycles.
         #[arg(long)]
         csv: Option<PathBuf>,
+        /// Continue the record in --csv (an earlier run's cycles of the same assembly chain):
+        /// its cycles stay, the new ones are numbered after them, and --until-shaken-down
+        /// averages across both.
+        #[arg(long, requires = "csv")]
+        append: bool,
         /// Stop cleanly after the first cycle that ends past this many seconds of wall time.
         /// The assembly (and CSV) are written after every cycle either way.
         #[arg(long)]
@@ -272,6 +277,7 @@ fn main() -> Result<()> {
             kn,
             out,
             csv,
+            append,
             max_wall,
             hold_beyond,
             until_shaken_down,
@@ -283,9 +289,29 @@ fn main() -> Result<()> {
             if until_shaken_down.is_some() && window == 0 {
                 bail!("--window must be at least 1 cycle");
             }
+            // the record so far (--append): read before any work, so a bad file costs nothing
+            let before = match (&csv, append) {
+                (Some(p), true) if p.exists() => {
+                    let text = std::fs::read_to_string(p)
+                        .with_context(|| format!("--append: reading {}", p.display()))?;
+                    conditioning::read_cycles_csv(&text).map_err(|e| {
+                        anyhow::anyhow!("--append: {}: {e}; name a CSV written by `ballast condition --csv`, or drop --append", p.display())
+                    })?
+                }
+                _ => Vec::new(),
+            };
             let a = Assembly::read(&assembly)?;
             let mut pulse = LoadPulse::acela(&a.spec.geometry);
             pulse.amplitude = amplitude.unwrap_or(factor * pulse.amplitude);
+            if !before.is_empty() {
+                eprintln!(
+                    "continuing the record of {} cycles in {}",
+                    before.len(),
+                    csv.as_ref()
+                        .map_or(String::new(), |p| p.display().to_string())
+                );
+            }
+            let record = |done: &[conditioning::Cycle]| [before.as_slice(), done].concat();
             eprintln!(
                 "{} particles, Δt {:.3e} s; {cycles} cycles of {pulse:?}",
                 a.particles.len(),
@@ -309,7 +335,7 @@ fn main() -> Result<()> {
                     if let Some(d) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
                         std::fs::create_dir_all(d).map_err(file_err)?;
                     }
-                    std::fs::write(p, cycles_csv(done)).map_err(file_err)?;
+                    std::fs::write(p, conditioning::cycles_csv(&record(done))).map_err(file_err)?;
                 }
                 Ok(())
             };
@@ -322,12 +348,13 @@ fn main() -> Result<()> {
                 |s| eprintln!("[{:8.1} s] {s}", t.elapsed().as_secs_f64()),
                 |b, done| {
                     save(b, done)?;
+                    let all = record(done);
                     if let Some(r) =
-                        until_shaken_down.filter(|&r| conditioning::shaken_down(done, window, r))
+                        until_shaken_down.filter(|&r| conditioning::shaken_down(&all, window, r))
                     {
                         eprintln!(
-                            "shaken down after cycle {}: mean permanent settlement of the last {window} cycles within {r} of their mean elastic displacement",
-                            done.len()
+                            "shaken down after cycle {} of the record: mean permanent settlement of the last {window} cycles within {r} of their mean elastic displacement",
+                            all.len()
                         );
                         return Ok(true);
                     }
@@ -337,7 +364,7 @@ fn main() -> Result<()> {
             if done.is_empty() {
                 save(&b, &done)?;
             }
-            print!("{}", cycles_csv(&done));
+            print!("{}", conditioning::cycles_csv(&record(&done)));
             println!(
                 "{}\nwrote {} ({:.1} s wall){}",
                 b.report.log.last().map_or("", |s| s.as_str()),
@@ -345,7 +372,7 @@ fn main() -> Result<()> {
                 t.elapsed().as_secs_f64(),
                 if done.len() < cycles {
                     let why = match until_shaken_down {
-                        Some(r) if conditioning::shaken_down(&done, window, r) => {
+                        Some(r) if conditioning::shaken_down(&record(&done), window, r) => {
                             "--until-shaken-down"
                         }
                         _ => "--max-wall",
@@ -601,27 +628,6 @@ fn hold(path: &std::path::Path, beyond: &[f64], repeat: usize) -> Result<()> {
         );
     }
     Ok(())
-}
-
-/// The CSV of conditioning cycles (`ballast condition --csv`).
-fn cycles_csv(done: &[conditioning::Cycle]) -> String {
-    let mut text = String::from(
-        "cycle,peak_force_N,peak_displacement_m,permanent_displacement_m,elastic_displacement_m,secant_stiffness_N_per_m,at_rest,wall_s\n",
-    );
-    for (k, c) in done.iter().enumerate() {
-        text.push_str(&format!(
-            "{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{:.2}\n",
-            k + 1,
-            c.peak_force,
-            c.peak_displacement,
-            c.permanent,
-            c.elastic(),
-            c.stiffness(),
-            c.at_rest,
-            c.wall_time
-        ));
-    }
-    text
 }
 
 /// Refuses a flag value that is NaN or negative, naming the flag and its unit.
