@@ -978,7 +978,22 @@ impl World {
     }
 
     /// Restores a state taken from this world (or an identical one); the run continues exactly.
+    /// The per-body contact sums ([`World::contact_force`], [`World::contact_torque`],
+    /// [`World::contacts`]) are re-evaluated at the restored configuration, which costs about
+    /// one force evaluation; [`World::restore_for_stepping`] skips that.
     pub fn restore(&mut self, state: State) -> Result<(), DemError> {
+        self.restore_with(state, true)
+    }
+
+    /// [`World::restore`] for a caller that steps before it reads contact sums (a co-simulation
+    /// rollback): the trajectory is the same bit for bit, but `contact_force`, `contact_torque`
+    /// and the tangential forces in `contacts` read zero until the next step. The state's own
+    /// forces and torques (`state().force`, used by the integrator) are restored as saved.
+    pub fn restore_for_stepping(&mut self, state: State) -> Result<(), DemError> {
+        self.restore_with(state, false)
+    }
+
+    fn restore_with(&mut self, state: State, sums: bool) -> Result<(), DemError> {
         let n = self.props.len();
         let bad = [
             state.position.len(),
@@ -1005,6 +1020,16 @@ impl World {
             self.prepared = true;
             self.refresh_rotations();
             self.build_sum_index();
+            if !sums {
+                // the sums of another configuration must not be read as this one's
+                let s = &mut self.scratch;
+                s.contact_force.fill(Vec3::ZERO);
+                s.contact_torque.fill(Vec3::ZERO);
+                s.pair_out.fill(PairOut::default());
+                s.wall_out.fill(WallOut::default());
+                s.apart_until.fill(f64::NEG_INFINITY);
+                return Ok(());
+            }
             // The per-body contact sums (`contact_force`, `contact_torque`) live in the
             // scratch: re-evaluate them at the restored configuration (no time passes) and put
             // the state back untouched, so the run continues bit-identically.

@@ -1,5 +1,6 @@
 //! `World::contact_force`/`contact_torque` are valid right after `restore` (they used to read
-//! zero until the next step), and restoring still continues the run bit-identically.
+//! zero until the next step), and restoring still continues the run bit-identically; the cheaper
+//! `restore_for_stepping` continues it identically too, its sums reading zero until the step.
 
 use dem::{
     pour_into_box, ContactParams, ContactTable, ParticleKind, PourSpec, SimConfig, Vec3, World,
@@ -77,4 +78,43 @@ fn contact_force_is_valid_after_restore() {
     for b in 0..n {
         assert_eq!(w.contact_force(b), w2.contact_force(b));
     }
+}
+
+#[test]
+fn restore_for_stepping_continues_exactly_and_reads_no_stale_sums() {
+    let mut w = scene();
+    for _ in 0..100 {
+        w.run(500).unwrap();
+        if w.contact_counts().1 > 100 {
+            break;
+        }
+    }
+    let n = w.body_count();
+    let saved = w.clone_state();
+    w.run(300).unwrap();
+    let after = w.clone_state();
+    let sums: Vec<Vec3> = (0..n).map(|b| w.contact_force(b)).collect();
+    assert!(sums.iter().any(|f| f.norm() > 0.0));
+    // roll back in the same world (its sums belong to the later configuration) ...
+    w.restore_for_stepping(saved.clone()).unwrap();
+    assert_eq!(w.state(), &saved, "the state is restored untouched");
+    for b in 0..n {
+        assert_eq!(w.contact_force(b), Vec3::ZERO, "body {b}: stale sum");
+        assert_eq!(w.contact_torque(b), Vec3::ZERO, "body {b}: stale sum");
+    }
+    assert!(w
+        .contacts()
+        .iter()
+        .all(|c| c.tangential_force == Vec3::ZERO));
+    // ... and run again: the same trajectory, sums included, bit for bit
+    w.run(300).unwrap();
+    assert_eq!(w.state(), &after);
+    for (b, f) in sums.iter().enumerate() {
+        assert_eq!(w.contact_force(b), *f);
+    }
+    // the same through a fresh world
+    let mut w2 = scene();
+    w2.restore_for_stepping(saved).unwrap();
+    w2.run(300).unwrap();
+    assert_eq!(w2.state(), &after);
 }

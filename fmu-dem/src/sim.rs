@@ -753,7 +753,9 @@ impl Clone for Sim {
                     (None, Some(s)) => s.clone(),
                     (None, None) => src.assembly.state.clone(),
                 };
-                if w.restore(st).is_err() {
+                // the unit steps before it reads any contact sum (its outputs come from the
+                // state), so the rollback skips their re-evaluation
+                if w.restore_for_stepping(st).is_err() {
                     *self = src.clone();
                     return;
                 }
