@@ -105,9 +105,9 @@ enum Command {
         /// unit's hold_beyond); their settled contacts are written back unchanged.
         #[arg(long)]
         hold_beyond: Option<f64>,
-        /// Stop once shaken down: the mean permanent settlement of the last --window cycles of
-        /// this run is at most this fraction of their mean elastic displacement (0.02: the
-        /// small box after 44 cycles).
+        /// Stop once shaken down: the mean permanent settlement of the last --window cycles
+        /// (this run's; with --append the record's) is at most this fraction of their mean
+        /// elastic displacement (0.02: the small box after 44 cycles).
         #[arg(long)]
         until_shaken_down: Option<f64>,
         /// Cycles averaged by --until-shaken-down.
