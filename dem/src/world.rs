@@ -83,7 +83,7 @@ pub struct PairContact {
 }
 
 /// The complete time-varying state: cloning it and restoring it reproduces the run exactly.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, PartialEq, Serialize, Deserialize)]
 pub struct State {
     /// Time (s).
     pub time: f64,
@@ -111,6 +111,44 @@ pub struct State {
     pub verlet_orientation: Vec<Quat>,
     /// Whether `force`/`torque` belong to the current configuration.
     pub forces_valid: bool,
+}
+
+/// `clone_from` copies field by field into the existing vectors: a rollback slot that is
+/// overwritten every coupling step reuses its allocations instead of asking for tens of MB anew.
+impl Clone for State {
+    fn clone(&self) -> Self {
+        State {
+            time: self.time,
+            step: self.step,
+            position: self.position.clone(),
+            orientation: self.orientation.clone(),
+            velocity: self.velocity.clone(),
+            angular_velocity: self.angular_velocity.clone(),
+            force: self.force.clone(),
+            torque: self.torque.clone(),
+            pairs: self.pairs.clone(),
+            wall_pairs: self.wall_pairs.clone(),
+            verlet_position: self.verlet_position.clone(),
+            verlet_orientation: self.verlet_orientation.clone(),
+            forces_valid: self.forces_valid,
+        }
+    }
+
+    fn clone_from(&mut self, src: &Self) {
+        self.time = src.time;
+        self.step = src.step;
+        self.position.clone_from(&src.position);
+        self.orientation.clone_from(&src.orientation);
+        self.velocity.clone_from(&src.velocity);
+        self.angular_velocity.clone_from(&src.angular_velocity);
+        self.force.clone_from(&src.force);
+        self.torque.clone_from(&src.torque);
+        self.pairs.clone_from(&src.pairs);
+        self.wall_pairs.clone_from(&src.wall_pairs);
+        self.verlet_position.clone_from(&src.verlet_position);
+        self.verlet_orientation.clone_from(&src.verlet_orientation);
+        self.forces_valid = src.forces_valid;
+    }
 }
 
 impl State {
@@ -993,7 +1031,16 @@ impl World {
         self.restore_with(state, false)
     }
 
-    fn restore_with(&mut self, state: State, sums: bool) -> Result<(), DemError> {
+    /// [`World::restore_for_stepping`] from a borrowed state, copied into this world's own
+    /// vectors (no allocation once they are large enough).
+    pub fn restore_for_stepping_from(&mut self, state: &State) -> Result<(), DemError> {
+        self.check_state(state)?;
+        self.state.clone_from(state);
+        self.after_restore(false)
+    }
+
+    /// Whether `state` has this world's body count.
+    fn check_state(&self, state: &State) -> Result<(), DemError> {
         let n = self.props.len();
         let bad = [
             state.position.len(),
@@ -1007,13 +1054,23 @@ impl World {
         ]
         .into_iter()
         .find(|&l| l != n);
-        if let Some(l) = bad {
-            return Err(DemError::StateMismatch {
+        match bad {
+            Some(l) => Err(DemError::StateMismatch {
                 state_bodies: l,
                 world_bodies: n,
-            });
+            }),
+            None => Ok(()),
         }
+    }
+
+    fn restore_with(&mut self, state: State, sums: bool) -> Result<(), DemError> {
+        self.check_state(&state)?;
         self.state = state;
+        self.after_restore(sums)
+    }
+
+    /// Derived data for the state just put in place (see `restore`).
+    fn after_restore(&mut self, sums: bool) -> Result<(), DemError> {
         self.needs_rebuild = false;
         self.scratch.valid = false;
         if self.state.forces_valid {

@@ -114,7 +114,16 @@ fn restore_for_stepping_continues_exactly_and_reads_no_stale_sums() {
     }
     // the same through a fresh world
     let mut w2 = scene();
-    w2.restore_for_stepping(saved).unwrap();
+    w2.restore_for_stepping(saved.clone()).unwrap();
     w2.run(300).unwrap();
     assert_eq!(w2.state(), &after);
+    // and from a borrowed state, copied into the world's own vectors
+    w2.restore_for_stepping_from(&saved).unwrap();
+    assert_eq!(w2.state(), &saved);
+    w2.run(300).unwrap();
+    assert_eq!(w2.state(), &after);
+    // `State::clone_from` into a slot holding another state gives the same as `clone`
+    let mut slot = after.clone();
+    slot.clone_from(&saved);
+    assert_eq!(slot, saved);
 }

@@ -715,23 +715,27 @@ impl Sim {
     }
 
     fn current_state(&self) -> State {
+        self.state_ref().clone()
+    }
+
+    /// The current state, wherever it lives (the world, a pending state, the assembly's).
+    fn state_ref(&self) -> &State {
         match (&self.world, &self.pending) {
-            (Some(w), _) => w.clone_state(),
-            (None, Some(s)) => s.clone(),
-            (None, None) => self.assembly.state.clone(),
+            (Some(w), _) => w.state(),
+            (None, Some(s)) => s,
+            (None, None) => &self.assembly.state,
         }
     }
-}
 
-impl Clone for Sim {
-    fn clone(&self) -> Self {
+    /// A copy of this simulation with `state` as its (pending) state and no world.
+    fn with_state(&self, state: State) -> Sim {
         Sim {
             assembly: Arc::clone(&self.assembly),
             options: self.options.clone(),
             contact: self.contact,
             time_step: self.time_step,
             world: None,
-            pending: Some(self.current_state()),
+            pending: Some(state),
             clock: self.clock.clone(),
             seats: self.seats,
             seat_z0: self.seat_z0,
@@ -741,21 +745,24 @@ impl Clone for Sim {
             plate: self.plate,
         }
     }
+}
 
+impl Clone for Sim {
+    fn clone(&self) -> Self {
+        self.with_state(self.current_state())
+    }
+
+    /// A rollback slot (no world) keeps its state's allocations; a live simulation of the same
+    /// assembly restores the state into its world (no rebuild).
     fn clone_from(&mut self, src: &Self) {
         let same = Arc::ptr_eq(&self.assembly, &src.assembly)
             && self.contact == src.contact
             && self.time_step == src.time_step;
         match (&mut self.world, same) {
             (Some(w), true) => {
-                let st = match (&src.world, &src.pending) {
-                    (Some(sw), _) => sw.clone_state(),
-                    (None, Some(s)) => s.clone(),
-                    (None, None) => src.assembly.state.clone(),
-                };
                 // the unit steps before it reads any contact sum (its outputs come from the
                 // state), so the rollback skips their re-evaluation
-                if w.restore_for_stepping(st).is_err() {
+                if w.restore_for_stepping_from(src.state_ref()).is_err() {
                     *self = src.clone();
                     return;
                 }
@@ -764,6 +771,11 @@ impl Clone for Sim {
                 self.options.clone_from(&src.options);
                 let f = self.clock.applied;
                 let _ = self.set_seat_force(f);
+            }
+            (None, _) if self.pending.is_some() => {
+                let mut st = self.pending.take().expect("checked by the guard");
+                st.clone_from(src.state_ref());
+                *self = src.with_state(st);
             }
             _ => *self = src.clone(),
         }
