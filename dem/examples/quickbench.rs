@@ -69,12 +69,27 @@ fn main() {
         let wall = t0.elapsed().as_secs_f64();
         let mut h = std::collections::hash_map::DefaultHasher::new();
         postcard::to_allocvec(w.state()).unwrap().hash(&mut h);
+        // the motion alone (poses, velocities, forces), without the lists and their caches
+        let st = w.state();
+        let mut m = std::collections::hash_map::DefaultHasher::new();
+        postcard::to_allocvec(&(
+            &st.position,
+            &st.orientation,
+            &st.velocity,
+            &st.angular_velocity,
+            &st.force,
+            &st.torque,
+        ))
+        .unwrap()
+        .hash(&mut m);
         println!(
-            "{name} {threads}t: {:.3} M/CPU-s ({:.2} s CPU, {:.0} % share), hash {:016x}",
+            "{name} {threads}t: {:.3} M/CPU-s ({:.2} s CPU, {:.0} % share), hash {:016x}, motion {:016x}, {} listed pairs",
             10080.0 * steps as f64 / c / 1e6,
             c,
             100.0 * c / wall / threads as f64,
-            h.finish()
+            h.finish(),
+            m.finish(),
+            st.pairs.len()
         );
     });
 }

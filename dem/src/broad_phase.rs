@@ -1,8 +1,14 @@
 //! Broad phase: Verlet neighbour lists with a skin, built from a uniform cell grid.
 //!
 //! A pair (i, j) enters the list when the bounding spheres come within the skin:
-//! `|x_i − x_j| < r_i + r_j + skin`. The list stays valid until some body has moved more than
-//! `skin/2` since the build (the world checks this every step and rebuilds only then).
+//! `|x_i − x_j| < r_i + r_j + skin`, and, for two polyhedra, when they are also within the skin
+//! along the line of their centroids, `|x_j − x_i| − h_i(n) − h_j(−n) < skin` with `n` the unit
+//! centre line and `h` the support functions about the centroids (elongated stones have
+//! bounding spheres far larger than themselves: this drops about two thirds of the pairs of a
+//! ballast packing). The list stays valid until some body has moved more than `skin/2` since the
+//! build, counting for polyhedra the rotation too (angle × bounding radius): no point of either
+//! body then moves more than `skin/2`, so a pair apart by more than the skin along a fixed axis
+//! stays apart (the world checks this every step and rebuilds only then).
 //! Large bodies (bounding radius above a threshold, e.g. the crosstie) are not put into the grid;
 //! they are tested against every body with their oriented bounding box expanded by the skin.
 //! Output lists are sorted by (i, j) so that the pipeline is deterministic.
@@ -39,6 +45,39 @@ fn local_box(shape: &Shape) -> (Vec3, Vec3) {
             (lo, hi)
         }
     }
+}
+
+/// Gap of two bodies along their centre line `d = x_j − x_i` by their support functions (m;
+/// `−∞` unless both are polyhedra, whose bounding spheres alone decide then). Rounded down by
+/// a relative 1e-12 so that a pair is never dropped by rounding.
+fn centre_line_gap(
+    i: u32,
+    j: u32,
+    d: Vec3,
+    rotation: &[Mat3],
+    props: &[BodyProps],
+    shapes: &[Shape],
+) -> f64 {
+    let (pi, pj) = (&props[i as usize], &props[j as usize]);
+    let (Shape::Polyhedron(a), Shape::Polyhedron(b)) =
+        (&shapes[pi.shape as usize], &shapes[pj.shape as usize])
+    else {
+        return f64::NEG_INFINITY;
+    };
+    let dist = d.norm();
+    if !(dist > 0.0) {
+        return f64::NEG_INFINITY;
+    }
+    let n = d * (1.0 / dist);
+    let na = rotation[i as usize].tr_mul_vec(n);
+    let nb = rotation[j as usize].tr_mul_vec(-n);
+    let support = |vs: &[Vec3], m: Vec3| {
+        vs.iter()
+            .map(|v| m.dot(*v))
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let gap = dist - pi.scale * support(&a.vertices, na) - pj.scale * support(&b.vertices, nb);
+    gap - 1e-12 * (dist + pi.radius + pj.radius)
 }
 
 /// Builds the Verlet candidate lists.
@@ -131,7 +170,10 @@ pub fn build_candidates(
                                     continue;
                                 }
                                 let cut = ri + pj.radius + skin;
-                                if (position[j as usize] - pi).norm_squared() < cut * cut {
+                                let d = position[j as usize] - pi;
+                                if d.norm_squared() < cut * cut
+                                    && centre_line_gap(i, j, d, rotation, props, shapes) < skin
+                                {
                                     out.push(j);
                                 }
                             }

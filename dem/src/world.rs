@@ -1695,7 +1695,8 @@ impl World {
                         *m += step + slack;
                     }
                     drift(p, dt, x, q, r, *v, w);
-                    if p.large {
+                    // polyhedra: rotation too (the broad phase lists by support functions)
+                    if p.large || p.is_polyhedron {
                         let mut d = (*x - verlet_position[b]).norm();
                         let dq = q.mul(verlet_orientation[b].conjugate());
                         d += dq.angle() * p.radius;
