@@ -29,8 +29,8 @@ fn scene() -> World {
     w
 }
 
-#[test]
-fn contact_force_is_valid_after_restore() {
+/// The scene run until more than 100 contacts touch.
+fn settled_scene() -> World {
     let mut w = scene();
     for _ in 0..100 {
         w.run(500).unwrap();
@@ -38,6 +38,12 @@ fn contact_force_is_valid_after_restore() {
             break;
         }
     }
+    w
+}
+
+#[test]
+fn contact_force_is_valid_after_restore() {
+    let mut w = settled_scene();
     let n = w.body_count();
     let f: Vec<Vec3> = (0..n).map(|b| w.contact_force(b)).collect();
     let t: Vec<Vec3> = (0..n).map(|b| w.contact_torque(b)).collect();
@@ -82,13 +88,7 @@ fn contact_force_is_valid_after_restore() {
 
 #[test]
 fn restore_for_stepping_continues_exactly_and_reads_no_stale_sums() {
-    let mut w = scene();
-    for _ in 0..100 {
-        w.run(500).unwrap();
-        if w.contact_counts().1 > 100 {
-            break;
-        }
-    }
+    let mut w = settled_scene();
     let n = w.body_count();
     let saved = w.clone_state();
     w.run(300).unwrap();
