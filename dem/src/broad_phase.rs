@@ -15,7 +15,7 @@
 
 use crate::body::{BodyProps, Wall};
 use crate::math::{Mat3, Vec3};
-use crate::narrow_phase::{polyhedron_plane_gap, Pose};
+use crate::narrow_phase::{polyhedron_plane_gap, polyhedron_polyhedron_gap, Pose};
 use crate::shape::Shape;
 use rayon::prelude::*;
 
@@ -51,14 +51,14 @@ fn local_box(shape: &Shape) -> (Vec3, Vec3) {
 /// `−∞` unless both are polyhedra, whose bounding spheres alone decide then). Rounded down by
 /// a relative 1e-12 so that a pair is never dropped by rounding.
 fn centre_line_gap(
-    i: u32,
-    j: u32,
+    (i, j): (usize, usize),
     d: Vec3,
+    position: &[Vec3],
     rotation: &[Mat3],
     props: &[BodyProps],
     shapes: &[Shape],
 ) -> f64 {
-    let (pi, pj) = (&props[i as usize], &props[j as usize]);
+    let (pi, pj) = (&props[i], &props[j]);
     let (Shape::Polyhedron(a), Shape::Polyhedron(b)) =
         (&shapes[pi.shape as usize], &shapes[pj.shape as usize])
     else {
@@ -68,15 +68,12 @@ fn centre_line_gap(
     if !(dist > 0.0) {
         return f64::NEG_INFINITY;
     }
-    let n = d * (1.0 / dist);
-    let na = rotation[i as usize].tr_mul_vec(n);
-    let nb = rotation[j as usize].tr_mul_vec(-n);
-    let support = |vs: &[Vec3], m: Vec3| {
-        vs.iter()
-            .map(|v| m.dot(*v))
-            .fold(f64::NEG_INFINITY, f64::max)
+    let pose = |k: usize, p: &BodyProps| Pose {
+        x: position[k],
+        r: rotation[k],
+        s: p.scale,
     };
-    let gap = dist - pi.scale * support(&a.vertices, na) - pj.scale * support(&b.vertices, nb);
+    let gap = polyhedron_polyhedron_gap(a, &pose(i, pi), b, &pose(j, pj), d * (1.0 / dist));
     gap - 1e-12 * (dist + pi.radius + pj.radius)
 }
 
@@ -172,7 +169,14 @@ pub fn build_candidates(
                                 let cut = ri + pj.radius + skin;
                                 let d = position[j as usize] - pi;
                                 if d.norm_squared() < cut * cut
-                                    && centre_line_gap(i, j, d, rotation, props, shapes) < skin
+                                    && centre_line_gap(
+                                        (i as usize, j as usize),
+                                        d,
+                                        position,
+                                        rotation,
+                                        props,
+                                        shapes,
+                                    ) < skin
                                 {
                                     out.push(j);
                                 }

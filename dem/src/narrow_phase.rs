@@ -176,6 +176,19 @@ pub fn polyhedron_plane_gap(poly: &ConvexPolyhedron, pose: &Pose, p: Vec3, nw: V
     (pose.x - p).dot(nw) + min_dot(&poly.vertices, nl)
 }
 
+/// Gap between two polyhedra along the unit axis `n` (from A to B) by their support planes,
+/// `min_b n·b − max_a n·a` (m; negative when their projections on `n` overlap). Any axis gives a
+/// lower bound of their distance; the broad phase uses the centre line.
+pub fn polyhedron_polyhedron_gap(
+    a: &ConvexPolyhedron,
+    pa: &Pose,
+    b: &ConvexPolyhedron,
+    pb: &Pose,
+    n: Vec3,
+) -> f64 {
+    support_min(b, pb, n) - support_max(a, pa, n)
+}
+
 /// Polyhedron–sphere contact, normal from the polyhedron to the sphere.
 pub fn polyhedron_sphere(
     poly: &ConvexPolyhedron,

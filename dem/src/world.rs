@@ -117,21 +117,9 @@ pub struct State {
 /// overwritten every coupling step reuses its allocations instead of asking for tens of MB anew.
 impl Clone for State {
     fn clone(&self) -> Self {
-        State {
-            time: self.time,
-            step: self.step,
-            position: self.position.clone(),
-            orientation: self.orientation.clone(),
-            velocity: self.velocity.clone(),
-            angular_velocity: self.angular_velocity.clone(),
-            force: self.force.clone(),
-            torque: self.torque.clone(),
-            pairs: self.pairs.clone(),
-            wall_pairs: self.wall_pairs.clone(),
-            verlet_position: self.verlet_position.clone(),
-            verlet_orientation: self.verlet_orientation.clone(),
-            forces_valid: self.forces_valid,
-        }
+        let mut s = State::empty();
+        s.clone_from(self);
+        s
     }
 
     fn clone_from(&mut self, src: &Self) {
@@ -1020,20 +1008,17 @@ impl World {
     /// [`World::contacts`]) are re-evaluated at the restored configuration, which costs about
     /// one force evaluation; [`World::restore_for_stepping`] skips that.
     pub fn restore(&mut self, state: State) -> Result<(), DemError> {
-        self.restore_with(state, true)
+        self.check_state(&state)?;
+        self.state = state;
+        self.after_restore(true)
     }
 
     /// [`World::restore`] for a caller that steps before it reads contact sums (a co-simulation
     /// rollback): the trajectory is the same bit for bit, but `contact_force`, `contact_torque`
     /// and the tangential forces in `contacts` read zero until the next step. The state's own
-    /// forces and torques (`state().force`, used by the integrator) are restored as saved.
-    pub fn restore_for_stepping(&mut self, state: State) -> Result<(), DemError> {
-        self.restore_with(state, false)
-    }
-
-    /// [`World::restore_for_stepping`] from a borrowed state, copied into this world's own
-    /// vectors (no allocation once they are large enough).
-    pub fn restore_for_stepping_from(&mut self, state: &State) -> Result<(), DemError> {
+    /// forces and torques (`state().force`, used by the integrator) are restored as saved. The
+    /// state is copied into this world's own vectors (no allocation once they are large enough).
+    pub fn restore_for_stepping(&mut self, state: &State) -> Result<(), DemError> {
         self.check_state(state)?;
         self.state.clone_from(state);
         self.after_restore(false)
@@ -1063,12 +1048,6 @@ impl World {
         }
     }
 
-    fn restore_with(&mut self, state: State, sums: bool) -> Result<(), DemError> {
-        self.check_state(&state)?;
-        self.state = state;
-        self.after_restore(sums)
-    }
-
     /// Derived data for the state just put in place (see `restore`).
     fn after_restore(&mut self, sums: bool) -> Result<(), DemError> {
         self.needs_rebuild = false;
@@ -1084,7 +1063,6 @@ impl World {
                 s.contact_torque.fill(Vec3::ZERO);
                 s.pair_out.fill(PairOut::default());
                 s.wall_out.fill(WallOut::default());
-                s.apart_until.fill(f64::NEG_INFINITY);
                 return Ok(());
             }
             // The per-body contact sums (`contact_force`, `contact_torque`) live in the

@@ -96,7 +96,7 @@ fn restore_for_stepping_continues_exactly_and_reads_no_stale_sums() {
     let sums: Vec<Vec3> = (0..n).map(|b| w.contact_force(b)).collect();
     assert!(sums.iter().any(|f| f.norm() > 0.0));
     // roll back in the same world (its sums belong to the later configuration) ...
-    w.restore_for_stepping(saved.clone()).unwrap();
+    w.restore_for_stepping(&saved).unwrap();
     assert_eq!(w.state(), &saved, "the state is restored untouched");
     for b in 0..n {
         assert_eq!(w.contact_force(b), Vec3::ZERO, "body {b}: stale sum");
@@ -114,11 +114,11 @@ fn restore_for_stepping_continues_exactly_and_reads_no_stale_sums() {
     }
     // the same through a fresh world
     let mut w2 = scene();
-    w2.restore_for_stepping(saved.clone()).unwrap();
+    w2.restore_for_stepping(&saved).unwrap();
     w2.run(300).unwrap();
     assert_eq!(w2.state(), &after);
-    // and from a borrowed state, copied into the world's own vectors
-    w2.restore_for_stepping_from(&saved).unwrap();
+    // and again into the same world, its vectors reused
+    w2.restore_for_stepping(&saved).unwrap();
     assert_eq!(w2.state(), &saved);
     w2.run(300).unwrap();
     assert_eq!(w2.state(), &after);

@@ -493,6 +493,19 @@ fn seat_tie(
     Ok(world)
 }
 
+/// Poses of the first `n` bodies of a checkpoint's `state`, at rest and unrotated: enough to
+/// build the world that `World::restore` then puts the state into.
+fn placeholder_poses(state: &State, n: usize) -> Vec<Pose> {
+    state.position[..n]
+        .iter()
+        .map(|&position| Pose {
+            position,
+            orientation: dem::Quat::IDENTITY,
+            velocity: Vec3::ZERO,
+        })
+        .collect()
+}
+
 /// The world `seat_tie` left, rebuilt from a checkpoint's `state`: the same bodies, contact law,
 /// local damping and seating load, so that the preparation continues bit for bit.
 fn seated_world(
@@ -504,12 +517,8 @@ fn seated_world(
     state: State,
 ) -> Result<World, AssemblyError> {
     let g = spec.geometry;
-    let at = |b: usize| Pose {
-        position: state.position[b],
-        orientation: dem::Quat::IDENTITY,
-        velocity: Vec3::ZERO,
-    };
-    let poses: Vec<Pose> = (0..particles.len()).map(at).collect();
+    let mut poses = placeholder_poses(&state, particles.len() + 1);
+    let tie = poses.pop();
     let mut world = build_world(
         config,
         seating_contact(spec),
@@ -519,7 +528,7 @@ fn seated_world(
         spec.density,
         &g,
         walls,
-        Some(at(particles.len())),
+        tie,
     )
     .map_err(eng("resume"))?;
     world
@@ -973,19 +982,12 @@ impl Assembly {
                 let w = seated_world(spec, config, &shapes, &se.particles, &walls, cp.state)?;
                 seated = Some((w, se));
             } else {
-                let poses: Vec<Pose> = (0..cp.placed)
-                    .map(|b| Pose {
-                        position: cp.state.position[b],
-                        orientation: dem::Quat::IDENTITY,
-                        velocity: Vec3::ZERO,
-                    })
-                    .collect();
                 world = build_world(
                     config,
                     prep_contact,
                     &shapes,
                     &particles[..cp.placed],
-                    &poses,
+                    &placeholder_poses(&cp.state, cp.placed),
                     spec.density,
                     &g,
                     &walls,

@@ -762,7 +762,7 @@ impl Clone for Sim {
             (Some(w), true) => {
                 // the unit steps before it reads any contact sum (its outputs come from the
                 // state), so the rollback skips their re-evaluation
-                if w.restore_for_stepping_from(src.state_ref()).is_err() {
+                if w.restore_for_stepping(src.state_ref()).is_err() {
                     *self = src.clone();
                     return;
                 }

@@ -311,7 +311,11 @@ fn main() -> Result<()> {
                         .map_or(String::new(), |p| p.display().to_string())
                 );
             }
+            // the whole record: the earlier run's cycles (--append), then this run's
             let record = |done: &[conditioning::Cycle]| [before.as_slice(), done].concat();
+            let shaken = |all: &[conditioning::Cycle]| {
+                until_shaken_down.is_some_and(|r| conditioning::shaken_down(all, window, r))
+            };
             eprintln!(
                 "{} particles, Δt {:.3e} s; {cycles} cycles of {pulse:?}",
                 a.particles.len(),
@@ -325,7 +329,7 @@ fn main() -> Result<()> {
             let out = out.unwrap_or(assembly);
             let limit = max_wall.unwrap_or(f64::INFINITY);
             // written after every cycle: an interrupted conditioning keeps the cycles it did
-            let save = |b: &Assembly, done: &[conditioning::Cycle]| -> Result<(), AssemblyError> {
+            let save = |b: &Assembly, all: &[conditioning::Cycle]| -> Result<(), AssemblyError> {
                 b.write(&out)?;
                 if let Some(p) = &csv {
                     let file_err = |e: std::io::Error| AssemblyError::File {
@@ -335,7 +339,7 @@ fn main() -> Result<()> {
                     if let Some(d) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
                         std::fs::create_dir_all(d).map_err(file_err)?;
                     }
-                    std::fs::write(p, conditioning::cycles_csv(&record(done))).map_err(file_err)?;
+                    std::fs::write(p, conditioning::cycles_csv(all)).map_err(file_err)?;
                 }
                 Ok(())
             };
@@ -347,35 +351,34 @@ fn main() -> Result<()> {
                 kn,
                 |s| eprintln!("[{:8.1} s] {s}", t.elapsed().as_secs_f64()),
                 |b, done| {
-                    save(b, done)?;
                     let all = record(done);
-                    if let Some(r) =
-                        until_shaken_down.filter(|&r| conditioning::shaken_down(&all, window, r))
-                    {
+                    save(b, &all)?;
+                    if shaken(&all) {
                         eprintln!(
-                            "shaken down after cycle {} of the record: mean permanent settlement of the last {window} cycles within {r} of their mean elastic displacement",
-                            all.len()
+                            "shaken down after cycle {} of the record: mean permanent settlement of the last {window} cycles within {} of their mean elastic displacement",
+                            all.len(),
+                            until_shaken_down.unwrap_or_default()
                         );
                         return Ok(true);
                     }
                     Ok(t.elapsed().as_secs_f64() >= limit)
                 },
             )?;
+            let all = record(&done);
             if done.is_empty() {
-                save(&b, &done)?;
+                save(&b, &all)?;
             }
-            print!("{}", conditioning::cycles_csv(&record(&done)));
+            print!("{}", conditioning::cycles_csv(&all));
             println!(
                 "{}\nwrote {} ({:.1} s wall){}",
                 b.report.log.last().map_or("", |s| s.as_str()),
                 out.display(),
                 t.elapsed().as_secs_f64(),
                 if done.len() < cycles {
-                    let why = match until_shaken_down {
-                        Some(r) if conditioning::shaken_down(&record(&done), window, r) => {
-                            "--until-shaken-down"
-                        }
-                        _ => "--max-wall",
+                    let why = if shaken(&all) {
+                        "--until-shaken-down"
+                    } else {
+                        "--max-wall"
                     };
                     format!("; stopped after {} of {cycles} cycles ({why})", done.len())
                 } else {
