@@ -127,3 +127,45 @@ fn restore_for_stepping_continues_exactly_and_reads_no_stale_sums() {
     slot.clone_from(&saved);
     assert_eq!(slot, saved);
 }
+
+#[test]
+fn a_state_of_another_world_is_refused_and_the_world_keeps_its_own() {
+    let mut w = settled_scene();
+    let own = w.clone_state();
+    // a world with fewer bodies
+    let mut small = World::new(
+        *w.config(),
+        ContactTable::uniform(1, ContactParams::ballast()),
+    )
+    .unwrap();
+    let spec = PourSpec {
+        seed: 3,
+        ..PourSpec::ballast(
+            20,
+            ParticleKind::Polyhedron {
+                vertices: 14,
+                library: 4,
+            },
+            Vec3::ZERO,
+            Vec3::new(0.4, 0.4, 0.4),
+        )
+    };
+    pour_into_box(&mut small, &spec).unwrap();
+    let foreign = small.clone_state();
+    for e in [
+        w.restore(foreign.clone()).unwrap_err(),
+        w.restore_for_stepping(&foreign).unwrap_err(),
+    ] {
+        let m = e.to_string();
+        assert!(
+            m.contains("20") && m.contains(&own.position.len().to_string()),
+            "{m}"
+        );
+    }
+    assert_eq!(
+        w.state(),
+        &own,
+        "a refused restore must leave the state as it was"
+    );
+    w.run(10).unwrap();
+}
