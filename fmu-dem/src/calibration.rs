@@ -182,7 +182,8 @@ pub fn run_pulses(
 
 /// Runs the calibration for the stiffnesses `ks` (k_s = k_n/2, Δt ∝ 1/√k_n), each from the
 /// stored state of `a`: re-equilibration at the new k_n, `spec.pulses` pulses, stiffness of the
-/// last pulse.
+/// last pulse. `completed` gets the points so far after every finished k_n (so that a caller
+/// can keep them on disk: a stiff k_n of a large assembly runs for an hour).
 pub fn calibrate(
     a: &Arc<Assembly>,
     ks: &[f64],
@@ -190,6 +191,7 @@ pub fn calibrate(
     pulse: &LoadPulse,
     spec: &RunSpec,
     mut progress: impl FnMut(&str),
+    mut completed: impl FnMut(&[CalibrationPoint]),
 ) -> Result<Calibration, AssemblyError> {
     let factor = similarity_factor(a);
     let mut points = Vec::new();
@@ -251,6 +253,7 @@ pub fn calibrate(
             p.wall_time
         ));
         points.push(p);
+        completed(&points);
     }
     if points.len() < 2 {
         return Err(AssemblyError::Invalid(format!(
@@ -345,10 +348,15 @@ pub fn linear_fit(x: &[f64], y: &[f64]) -> (f64, f64, f64) {
 
 /// CSV of the runs (stiffness columns: last pulse).
 pub fn csv(c: &Calibration) -> String {
+    points_csv(&c.points)
+}
+
+/// CSV of calibration points, in [`csv`]'s layout (what [`points_from_csv`] reads).
+pub fn points_csv(points: &[CalibrationPoint]) -> String {
     let mut s = String::from(
         "k_n_N_per_m,k_s_N_per_m,peak_force_N,peak_displacement_m,stiffness_N_per_m,stiffness_full_estimate_N_per_m,reequilibration_m,first_pulse_stiffness_N_per_m,last_pulse_permanent_m,time_step_s,wall_s\n",
     );
-    for p in &c.points {
+    for p in points {
         let _ = writeln!(
             s,
             "{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.1}",

@@ -418,13 +418,33 @@ fn main() -> Result<()> {
                 ..calibration::RunSpec::default()
             };
             let t = Instant::now();
-            let r = calibration::calibrate(&a, &ks, target, &pulse, &spec, |s| {
-                eprintln!("[{:8.1} s] {s}", t.elapsed().as_secs_f64())
-            })?;
-            std::fs::create_dir_all(&out_dir)?;
+            std::fs::create_dir_all(&out_dir)
+                .with_context(|| format!("output folder {}", out_dir.display()))?;
             let csv = out_dir.join("calibration.csv");
-            std::fs::write(&csv, calibration::csv(&r))?;
             let svg = out_dir.join("calibration.svg");
+            // every finished k_n goes to disk at once, so a stopped run keeps its points
+            let keep = |points: &[calibration::CalibrationPoint]| {
+                let mut files = vec![(&csv, calibration::points_csv(points))];
+                if points.len() >= 2 {
+                    let partial = calibration::fit(points.to_vec(), Vec::new(), target);
+                    files.push((&svg, calibration::svg(&partial)));
+                }
+                for (path, text) in files {
+                    if let Err(e) = std::fs::write(path, text) {
+                        eprintln!("warning: could not write {}: {e}", path.display());
+                    }
+                }
+            };
+            let r = calibration::calibrate(
+                &a,
+                &ks,
+                target,
+                &pulse,
+                &spec,
+                |s| eprintln!("[{:8.1} s] {s}", t.elapsed().as_secs_f64()),
+                keep,
+            )?;
+            std::fs::write(&csv, calibration::csv(&r))?;
             std::fs::write(&svg, calibration::svg(&r))?;
             println!("{}", calibration::csv(&r));
             print_fit(&r, &svg);
