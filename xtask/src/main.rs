@@ -5,6 +5,8 @@
 //! - `cargo xtask demo`: the end-to-end demo on built-in defaults: packages the FMUs, runs
 //!   `scenes/quick.toml` through the master and writes its report to `out/quick-report/`.
 //! - `cargo xtask test`: packages every FMU, then runs the whole test suite in release against them.
+//! - `cargo xtask medium-assembly`: builds and conditions the ≥ 10,000-particle seed-geometry
+//!   ballast assembly (hours; resumable), see [`medium`].
 //! - `cargo xtask descriptions`: regenerates `model-descriptions/<id>/modelDescription.xml` from each
 //!   unit's variable table (through the unit's own `model_description` test with `FMI_BLESS=1`).
 
@@ -13,6 +15,8 @@ use clap::{Parser, Subcommand};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+mod medium;
 
 #[derive(Parser)]
 #[command(about = "Build tasks of the track co-simulation workspace")]
@@ -38,6 +42,13 @@ enum Task {
         /// Extra arguments for `cargo test` (after `--`, e.g. a test name filter).
         #[arg(last = true)]
         cargo_test_args: Vec<String>,
+    },
+    /// Build and condition the 12,399-particle seed-geometry ballast assembly (about 7-8 h on
+    /// one thread; rerun the same command to continue after an interruption).
+    MediumAssembly {
+        /// Folder for the files of every step (the last one is `medium-shaken.bin`).
+        #[arg(long, default_value = "target/ballast/medium")]
+        out_dir: PathBuf,
     },
 }
 
@@ -283,6 +294,26 @@ fn main() -> Result<()> {
                 test.arg("--").args(&cargo_test_args);
             }
             run(&mut test)
+        }
+        Task::MediumAssembly { out_dir } => {
+            run(cargo().current_dir(&ws.root).args([
+                "build",
+                "--release",
+                "--quiet",
+                "-p",
+                "fmu-dem",
+                "--bin",
+                "ballast",
+            ]))?;
+            let dir = ws.root.join(out_dir);
+            std::fs::create_dir_all(&dir)?;
+            // a copy, so that a rebuild during the hours of the chain leaves it alone
+            let ballast = dir.join("ballast");
+            std::fs::copy(ws.target.join("release").join("ballast"), &ballast)
+                .context("copying the ballast binary")?;
+            let last = medium::build(&ballast, &dir)?;
+            println!("medium assembly: {}", last.display());
+            Ok(())
         }
     }
 }

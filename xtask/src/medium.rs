@@ -1,0 +1,179 @@
+//! `cargo xtask medium-assembly`: the seed-geometry ballast assembly of more than 10,000 particles
+//! (docs/fmu-dem.md, "Medium assembly"), built and traffic-conditioned by one command.
+//!
+//! The chain is the one the shipped record `fmu-dem/results/medium-conditioning.csv` came from:
+//! preparation, 6 load cycles with every stone free, 9 with the far shoulders held, then held
+//! cycles until the assembly is shaken down (window 10, 2 %; cycle 35 on that record). Each step
+//! leaves its file and a `.done` marker; a rerun skips finished steps, and an interrupted
+//! preparation continues from its own checkpoint.
+
+use anyhow::{Context, Result};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// One `ballast` invocation of the chain.
+struct Step {
+    /// What it does, for the log.
+    what: &'static str,
+    /// The assembly file it writes.
+    output: PathBuf,
+    /// The cycle record it continues: (the previous step's CSV, this step's CSV). The previous
+    /// record is copied first, so that a rerun after an interruption appends to complete rows.
+    record: Option<(PathBuf, PathBuf)>,
+    args: Vec<String>,
+}
+
+fn path(p: &Path) -> String {
+    p.display().to_string()
+}
+
+fn chain(dir: &Path) -> Vec<Step> {
+    let file = |name: &str| dir.join(name);
+    let (prepared, free, held) = (
+        file("medium.bin"),
+        file("medium-c6.bin"),
+        file("medium-c15.bin"),
+    );
+    let shaken = file("medium-shaken.bin");
+    let (csv6, csv15, csv_shaken) = (
+        file("medium-c6.csv"),
+        file("medium-c15.csv"),
+        file("medium-shaken.csv"),
+    );
+    let args = |a: &[&str]| a.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    vec![
+        Step {
+            what: "preparation (deposition in lifts, compaction, shoulders, seating, settling)",
+            output: prepared.clone(),
+            record: None,
+            args: args(&[
+                "prepare",
+                "--preset",
+                "seed",
+                "--particles",
+                "10500",
+                "--lift-height",
+                "0.9",
+                "--out",
+                &path(&prepared),
+            ]),
+        },
+        Step {
+            what: "conditioning, cycles 1-6, every stone free",
+            output: free.clone(),
+            record: None,
+            args: args(&[
+                "condition",
+                &path(&prepared),
+                "--cycles",
+                "6",
+                "--out",
+                &path(&free),
+                "--csv",
+                &path(&csv6),
+            ]),
+        },
+        Step {
+            what: "conditioning, cycles 7-15, far shoulders held",
+            output: held.clone(),
+            record: Some((csv6, csv15.clone())),
+            args: args(&[
+                "condition",
+                &path(&free),
+                "--cycles",
+                "9",
+                "--hold-beyond",
+                "0.2",
+                "--out",
+                &path(&held),
+                "--csv",
+                &path(&csv15),
+                "--append",
+            ]),
+        },
+        Step {
+            what: "conditioning until shaken down (window 10, 2 %), far shoulders held",
+            output: shaken.clone(),
+            record: Some((csv15, csv_shaken.clone())),
+            args: args(&[
+                "condition",
+                &path(&held),
+                "--cycles",
+                "60",
+                "--hold-beyond",
+                "0.2",
+                "--until-shaken-down",
+                "0.02",
+                "--window",
+                "10",
+                "--out",
+                &path(&shaken),
+                "--csv",
+                &path(&csv_shaken),
+                "--append",
+            ]),
+        },
+    ]
+}
+
+/// Runs the chain into `dir` with the `ballast` binary `ballast`; returns the final file.
+pub fn build(ballast: &Path, dir: &Path) -> Result<PathBuf> {
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let steps = chain(dir);
+    let n = steps.len();
+    for (k, step) in steps.iter().enumerate() {
+        let done = step.output.with_extension("bin.done");
+        if done.exists() {
+            println!(
+                "[{}/{n}] {}: done before ({}), skipped",
+                k + 1,
+                step.what,
+                step.output.display()
+            );
+            continue;
+        }
+        println!("[{}/{n}] {} -> {}", k + 1, step.what, step.output.display());
+        if let Some((from, to)) = &step.record {
+            std::fs::copy(from, to).with_context(|| {
+                format!(
+                    "copying the cycle record {} to {} (the previous step's record is missing: \
+                     remove its .done marker to redo it)",
+                    from.display(),
+                    to.display()
+                )
+            })?;
+        }
+        crate::run(Command::new(ballast).args(&step.args))?;
+        std::fs::write(&done, format!("{:?}\n", step.args))
+            .with_context(|| format!("writing {}", done.display()))?;
+    }
+    Ok(steps.last().expect("a chain of steps").output.clone())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_step_reads_the_file_the_step_before_wrote() {
+        let steps = chain(Path::new("d"));
+        for pair in steps.windows(2) {
+            assert!(
+                pair[1].args.contains(&path(&pair[0].output)),
+                "{:?} does not read {}",
+                pair[1].args,
+                pair[0].output.display()
+            );
+        }
+        // the record is continued across the conditioning steps
+        for pair in steps[1..].windows(2) {
+            let (from, _) = pair[1].record.as_ref().expect("a continued record");
+            assert!(pair[0].args.contains(&path(from)));
+        }
+        assert!(steps
+            .last()
+            .unwrap()
+            .args
+            .contains(&"--until-shaken-down".into()));
+    }
+}
