@@ -121,7 +121,8 @@ enum Command {
         /// Normal stiffnesses (N/m), comma separated.
         #[arg(long, default_value = "1e6,2e6,4e6")]
         kn: String,
-        /// Target ballast support stiffness (N/m) of the whole tie.
+        /// Target ballast support stiffness per rail seat (N/m; peak seat force / peak seat
+        /// displacement, full-model estimate), as the seed's 120 MN/m.
         #[arg(long, default_value_t = 1.2e8)]
         target: f64,
         /// Amplitude of the rail-seat half-sine (N); default: the preset's ACELA value.
