@@ -41,6 +41,7 @@ fn measures(label: &str, csv: &Path, spacing: f64) -> report::RunMeasures {
         fabric: None,
         wall_time_s: None,
         mean_iterations: None,
+        until: None,
     };
     let series = report::series::Series::read(csv).expect("results");
     report::measure(&run, &series).expect("measure")

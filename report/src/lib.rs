@@ -96,6 +96,11 @@ pub struct Run {
     /// Mean coupling iterations per macro step (default: `summary.toml` beside the results).
     #[serde(default)]
     pub mean_iterations: Option<f64>,
+    /// Use the results up to this time only, s: the part of a longer run that a shorter run
+    /// of the study covers (e.g. the first bogie of a whole passage). Fabric files after it are
+    /// left out, and `summary.toml`'s wall time and iterations (of the whole run) are not used.
+    #[serde(default)]
+    pub until: Option<f64>,
 }
 
 impl ReportSet {
@@ -114,6 +119,12 @@ impl ReportSet {
             }
         }
         for run in &set.runs {
+            if let Some(t) = run.until.filter(|t| !(t.is_finite() && *t > 0.0)) {
+                return Err(cfg(format!(
+                    "run '{}': until must be a time > 0 s, not {t}",
+                    run.label
+                )));
+            }
             if run.model != "dem" && run.model != "lumped" {
                 return Err(cfg(format!(
                     "run '{}': model must be 'dem' or 'lumped', not '{}'",
@@ -387,10 +398,18 @@ pub fn build(set: &ReportSet, out: &Path) -> Result<Vec<RunMeasures>, ReportErro
             missing.push((run, results));
             continue;
         }
-        let series = Series::read(&results)?;
+        let mut series = Series::read(&results)?;
+        if let Some(t) = run.until {
+            series.keep_until(t);
+        }
         let mut m = measure(run, &series)?;
         // The master writes summary.toml beside its results; the set's values take precedence.
-        if let Some(summary) = results.parent().map(|d| d.join("summary.toml")) {
+        // A run cut by `until` is not described by the whole run's summary.
+        let summary = results
+            .parent()
+            .map(|d| d.join("summary.toml"))
+            .filter(|_| run.until.is_none());
+        if let Some(summary) = summary {
             if let Ok(text) = std::fs::read_to_string(&summary) {
                 if let Ok(table) = text.parse::<toml::Table>() {
                     let get = |k: &str| table.get(k).and_then(|v| v.as_float());
@@ -404,6 +423,9 @@ pub fn build(set: &ReportSet, out: &Path) -> Result<Vec<RunMeasures>, ReportErro
             if path.exists() {
                 for file in fabric::files(&path)? {
                     let fab = fabric::Fabric::read(&file)?;
+                    if matches!((fab.time, run.until), (Some(t), Some(until)) if t > until) {
+                        continue;
+                    }
                     m.fabrics.push(FabricMeasures::of(&file, &fab));
                 }
             }

@@ -81,6 +81,15 @@ impl Series {
             })
     }
 
+    /// Drops the rows after time `t` (s).
+    pub fn keep_until(&mut self, t: f64) {
+        let n = self.time.partition_point(|&x| x <= t);
+        self.time.truncate(n);
+        for c in self.columns.values_mut() {
+            c.truncate(n);
+        }
+    }
+
     /// Uniform sampling interval, s (mean of the time steps).
     pub fn dt(&self) -> f64 {
         if self.time.len() < 2 {

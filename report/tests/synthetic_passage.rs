@@ -76,6 +76,7 @@ fn synthetic_passage_gives_32_peaks_and_the_known_spacing_ratios() {
             fabric: None,
             wall_time_s: None,
             mean_iterations: None,
+            until: None,
         });
     }
     let set = ReportSet {
@@ -177,6 +178,7 @@ fn dem_runs_report_particles_fabric_maximum_and_missing_runs() {
         fabric: Some(fabric_dir.clone()),
         wall_time_s: Some(12.0),
         mean_iterations: Some(1.5),
+        until: None,
     };
     let set = ReportSet {
         title: "dem".into(),
@@ -235,6 +237,95 @@ fn spacing_study_naming_an_unknown_run_is_refused() {
     let e = ReportSet::read(&path).unwrap_err().to_string();
     assert!(
         e.contains("spacing_study: no run labelled 'DEM, 0.51 m'"),
+        "{e}"
+    );
+}
+
+#[test]
+fn until_measures_a_run_as_if_its_results_stopped_there() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().to_path_buf();
+    let whole = dir.join("whole.csv");
+    write_passage(&whole, 1.0e-3);
+    // the same rows cut by hand after t = 0.52 s: the front power car (4 axles) has passed
+    let until = 0.52;
+    let text = std::fs::read_to_string(&whole).unwrap();
+    let cut: Vec<&str> = text
+        .lines()
+        .enumerate()
+        .filter(|(k, l)| *k == 0 || l.split(',').next().unwrap().parse::<f64>().unwrap() <= until)
+        .map(|(_, l)| l)
+        .collect();
+    let cut_file = dir.join("cut.csv");
+    std::fs::write(&cut_file, cut.join("\n") + "\n").unwrap();
+    std::fs::write(
+        dir.join("summary.toml"),
+        "wall_time_s = 99.0\nmean_iterations = 3.0\n",
+    )
+    .unwrap();
+    let fabric_dir = dir.join("dem-output");
+    std::fs::create_dir_all(&fabric_dir).unwrap();
+    write_fabric(&fabric_dir.join("fabric_t0.18610.csv"));
+    write_fabric(&fabric_dir.join("fabric_t0.90000.csv"));
+    let late = fabric_dir.join("fabric_t0.90000.csv");
+    let late_text = std::fs::read_to_string(&late)
+        .unwrap()
+        .replace("t = 0.1861 s", "t = 0.9 s");
+    std::fs::write(&late, late_text).unwrap();
+    let run = |label: &str, results: std::path::PathBuf, until: Option<f64>| Run {
+        label: label.into(),
+        results,
+        model: "dem".into(),
+        spacing: 0.61,
+        displacement: "tie.u".into(),
+        acceleration: "tie.a".into(),
+        reaction: "pad.F_tie".into(),
+        particles: vec![],
+        fabric: Some(fabric_dir.clone()),
+        wall_time_s: None,
+        mean_iterations: None,
+        until,
+    };
+    let set = ReportSet {
+        title: "until".into(),
+        speed: 49.17,
+        runs: vec![
+            run("whole, until 0.52 s", whole.clone(), Some(until)),
+            run("cut by hand", cut_file, None),
+            run("whole", whole, None),
+        ],
+        spacing_study: Some(vec!["whole".into()]),
+        base: dir.clone(),
+    };
+    let m = build(&set, &dir.join("out")).expect("report");
+    let (a, b, whole) = (&m[0], &m[1], &m[2]);
+    assert_eq!((a.peaks, b.peaks, whole.peaks), (4, 4, 32));
+    assert_eq!(
+        a.peak_displacement_locomotive,
+        b.peak_displacement_locomotive
+    );
+    assert_eq!(a.peak_reaction_locomotive, b.peak_reaction_locomotive);
+    assert_eq!(a.max_up_acceleration, b.max_up_acceleration);
+    assert_eq!(a.end_time, b.end_time);
+    assert!(a.end_time <= until && a.end_time > until - 2e-3);
+    // the late fabric file is left out, and the whole run's summary is not this window's
+    assert_eq!((a.fabrics.len(), whole.fabrics.len()), (1, 2));
+    assert_eq!((a.wall_time_s, a.mean_iterations), (None, None));
+    assert_eq!(whole.wall_time_s, Some(99.0));
+}
+
+#[test]
+fn until_must_be_a_positive_time() {
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("set.toml");
+    std::fs::write(
+        &path,
+        "title = \"t\"\n[[run]]\nlabel = \"DEM, 0.61 m\"\nresults = \"r.csv\"\nmodel = \"dem\"\nspacing = 0.61\ndisplacement = \"u\"\nacceleration = \"a\"\nreaction = \"f\"\nuntil = -0.3\n",
+    )
+    .unwrap();
+    let e = ReportSet::read(&path).unwrap_err().to_string();
+    assert!(
+        e.contains("run 'DEM, 0.61 m': until must be a time > 0 s, not -0.3"),
         "{e}"
     );
 }
