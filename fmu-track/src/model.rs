@@ -574,9 +574,7 @@ impl TrainTrackModel {
             self.scratch.acc = vec![0.0; self.sys.n_state];
             self.scratch.wheel_force = vec![0.0; self.sys.wheels.len()];
         }
-        let n_sub = ((h / self.sys.config.run.inner_dt) * (1.0 - 1e-12))
-            .ceil()
-            .max(1.0) as u64;
+        let n_sub = crate::integrator::inner_steps(h, self.sys.config.run.inner_dt);
         let dt = h / n_sub as f64;
         let limit = self.sys.config.run.liftoff_limit;
         let st = &mut self.state;

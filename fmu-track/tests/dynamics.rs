@@ -348,3 +348,39 @@ fn bad_configuration_is_rejected_at_construction() {
         TrackError::BadStep { .. }
     ));
 }
+
+#[test]
+fn a_masters_round_off_in_the_step_keeps_the_passage_stable_at_the_first_default_inner_step() {
+    // The master's steps t_{k+1} − t_k = (k+1)h − kh differ from h by round-off. At
+    // inner_dt = 2.5e-5 s (ω_max·Δt = 1.1) that round-off used to add an inner step now and
+    // then after t ≈ 1 s, and the mixed step sizes made wheel 9 lift off at t = 1.526 s.
+    let run = |jitter: bool| {
+        let mut cfg = ModelConfig::default();
+        cfg.run.inner_dt = 2.5e-5;
+        let mut m = TrainTrackModel::new(cfg).unwrap();
+        let (h, mut k, mut largest) = (1e-4, 0u64, 0.0f64);
+        while m.time() < 4.6 - 1e-9 {
+            let step = if jitter {
+                (k + 1) as f64 * h - k as f64 * h
+            } else {
+                h
+            };
+            let t = m.time();
+            m.advance(t, step, 0.0, 0.0)
+                .unwrap_or_else(|e| panic!("jitter {jitter}: {e}"));
+            for w in 0..m.n_wheels() {
+                largest = largest.max(m.contact_force(w).unwrap_or(0.0).abs());
+            }
+            k += 1;
+        }
+        (largest, m.coupled_rail_displacement().unwrap(), k)
+    };
+    let (exact, jittered) = (run(false), run(true));
+    println!("exact {exact:?}, master's steps {jittered:?}");
+    assert_eq!(exact.2, jittered.2);
+    assert!(exact.0 > 1e5 && exact.0 < 2e5, "{exact:?}");
+    assert!(
+        (exact.0 - jittered.0).abs() < 1e-6 * exact.0,
+        "{exact:?} vs {jittered:?}"
+    );
+}
