@@ -165,6 +165,13 @@ pub struct Sim {
     plate: Option<(usize, Subgrade)>,
 }
 
+/// Engine steps for a communication step `h` at the engine step `dt` (s): ⌈h/dt⌉, with
+/// round-off in `h` ignored (a master's t_{k+1} − t_k differs from its nominal step by about
+/// ulp(t); docs/track.md, "Fixed"), so that the count does not flicker from step to step.
+pub fn engine_steps(h: f64, dt: f64) -> u64 {
+    (h / (dt * (1.0 + 1e-6))).ceil().max(1.0) as u64
+}
+
 impl Sim {
     /// A simulation of `assembly` with `options`, in its settled state at t = 0.
     pub fn new(assembly: Arc<Assembly>, options: SimOptions) -> Result<Sim, AssemblyError> {
@@ -381,7 +388,7 @@ impl Sim {
         refine: u64,
     ) -> Result<(), AssemblyError> {
         let dt = self.time_step;
-        let n = refine * ((h / dt) * (1.0 - 1e-12)).ceil().max(1.0) as u64;
+        let n = refine * engine_steps(h, dt);
         let sub = h / n as f64;
         {
             let w = self.world()?;
@@ -834,5 +841,22 @@ impl<'de> Deserialize<'de> for Sim {
             retries: 0,
             plate,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::engine_steps;
+
+    #[test]
+    fn a_masters_round_off_never_adds_an_engine_step() {
+        // the steps t_{k+1} − t_k = (k+1)h − kh of a 4.6 s passage at h = 1e-4 s, engine steps
+        // that divide it (1e-5 s) and that do not (the small box's 15.95 µs)
+        for k in 0..46_000u64 {
+            let h = (k + 1) as f64 * 1e-4 - k as f64 * 1e-4;
+            assert_eq!(engine_steps(h, 1e-5), 10, "k = {k}, h = {h:e}");
+            assert_eq!(engine_steps(h, 1.595e-5), 7, "k = {k}, h = {h:e}");
+        }
+        assert_eq!(engine_steps(1.0001e-4, 1e-5), 11);
     }
 }

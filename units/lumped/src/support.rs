@@ -42,6 +42,14 @@ pub const DEFAULT_PARAMETERS: SupportParameters = SupportParameters {
     max_step: 1e-4,
 };
 
+/// Equal sub-steps of at most `max_step` (s) for a step of `duration` (s): ⌈duration/max_step⌉,
+/// with round-off in `duration` ignored. A master's steps t_{k+1} − t_k differ from the nominal
+/// step by about ulp(t) (2e-12 of 1e-4 s at t = 1 s): without the slack a quarter of a passage's
+/// steps of h = max_step took two sub-steps (docs/track.md, "Fixed").
+pub fn substeps(duration: f64, max_step: f64) -> usize {
+    (duration / (max_step * (1.0 + 1e-6))).ceil().max(1.0) as usize
+}
+
 impl Default for SupportParameters {
     fn default() -> Self {
         DEFAULT_PARAMETERS
@@ -132,7 +140,7 @@ impl Support {
     /// Advances by `duration` s with the seat force f(t) = f0 + slope·(t − t0), in equal
     /// sub-steps no longer than `max_step`.
     pub fn advance(&mut self, duration: f64, f0: f64, slope: f64) {
-        let n = (duration / self.parameters.max_step).ceil().max(1.0) as usize;
+        let n = substeps(duration, self.parameters.max_step);
         let h = duration / n as f64;
         let stepper = Trapezoidal::new(&self.parameters, h);
         for i in 0..n {
@@ -212,6 +220,17 @@ mod tests {
         s.parameters.c_b = 0.0;
         s.parameters.c_f = 0.0;
         s
+    }
+
+    #[test]
+    fn a_masters_round_off_never_adds_a_sub_step() {
+        // the steps t_{k+1} − t_k = (k+1)h − kh of a 4.6 s passage at h = 1e-4 s
+        for k in 0..46_000u64 {
+            let h = (k + 1) as f64 * 1e-4 - k as f64 * 1e-4;
+            assert_eq!(substeps(h, 1e-4), 1, "k = {k}, h = {h:e}");
+            assert_eq!(substeps(h, 2.5e-5), 4, "k = {k}, h = {h:e}");
+        }
+        assert_eq!(substeps(1.0001e-4, 1e-4), 2);
     }
 
     #[test]
