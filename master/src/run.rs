@@ -145,6 +145,16 @@ impl std::fmt::Display for Summary {
     }
 }
 
+/// Time spent before a checkpoint, so that a resumed run's summary covers the whole run
+/// (written after [`MasterState`] since checkpoint format 2).
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+struct Timing {
+    /// Wall time of the time loop up to the checkpoint, over every earlier process, s.
+    loop_wall_s: f64,
+    /// Per unit (in `MasterState::units` order): wall time in its calls, s, and doStep calls.
+    units: Vec<(f64, u64)>,
+}
+
 /// What a checkpoint holds besides the serialized unit states.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 struct MasterState {
@@ -186,9 +196,14 @@ pub struct Master {
     stats: Stats,
     options: RunOptions,
     parallel: bool,
+    /// Loop wall time of earlier processes (a resumed run), and when this process's loop began.
+    wall_before: Duration,
+    loop_started: Option<Instant>,
 }
 
-const CHECKPOINT_MAGIC: &[u8] = b"track-cosim master checkpoint 1\n";
+const CHECKPOINT_MAGIC: &[u8] = b"track-cosim master checkpoint 2\n";
+/// Format 1 (until session 6): no [`Timing`]; still resumed, with the earlier time unknown.
+const CHECKPOINT_MAGIC_1: &[u8] = b"track-cosim master checkpoint 1\n";
 
 impl Master {
     /// Sets up outputs and the initial exchange (outputs after initialisation propagated through
@@ -251,6 +266,8 @@ impl Master {
             options,
             parallel,
             system,
+            wall_before: Duration::ZERO,
+            loop_started: None,
         }
     }
 
@@ -345,6 +362,7 @@ impl Master {
     /// flushed and the error says where and why.
     pub fn run(&mut self) -> Result<Summary, MasterError> {
         let started = Instant::now();
+        self.loop_started = Some(started);
         let bar = if self.options.progress {
             let bar = indicatif::ProgressBar::new(self.n_steps);
             bar.set_style(
@@ -390,7 +408,7 @@ impl Master {
         let sys = &self.system;
         Ok(Summary {
             stats: self.stats.clone(),
-            wall: started.elapsed(),
+            wall: self.wall_before + started.elapsed(),
             units: sys
                 .units
                 .iter()
@@ -827,8 +845,20 @@ impl Master {
             stats: self.stats.clone(),
             units: self.system.units.iter().map(|u| u.name.clone()).collect(),
         };
+        let timing = Timing {
+            loop_wall_s: (self.wall_before
+                + self.loop_started.map_or(Duration::ZERO, |s| s.elapsed()))
+            .as_secs_f64(),
+            units: self
+                .system
+                .units
+                .iter()
+                .map(|u| (u.wall.as_secs_f64(), u.steps))
+                .collect(),
+        };
         let mut bytes = CHECKPOINT_MAGIC.to_vec();
         bytes.extend(postcard::to_allocvec(&state).map_err(|e| MasterError::io(&tmp, e))?);
+        bytes.extend(postcard::to_allocvec(&timing).map_err(|e| MasterError::io(&tmp, e))?);
         let master_file = tmp.join("master.bin");
         std::fs::write(&master_file, bytes).map_err(|e| MasterError::io(&master_file, e))?;
         for u in &mut self.system.units {
@@ -860,11 +890,23 @@ impl Master {
     pub fn resume(checkpoint: &Path, mut options: RunOptions) -> Result<Master, MasterError> {
         let master_file = checkpoint.join("master.bin");
         let bytes = std::fs::read(&master_file).map_err(|e| MasterError::io(&master_file, e))?;
-        let body = bytes
-            .strip_prefix(CHECKPOINT_MAGIC)
-            .ok_or_else(|| MasterError::io(&master_file, "not a master checkpoint (bad magic)"))?;
-        let state: MasterState =
-            postcard::from_bytes(body).map_err(|e| MasterError::io(&master_file, e))?;
+        let (body, with_timing) = if let Some(b) = bytes.strip_prefix(CHECKPOINT_MAGIC) {
+            (b, true)
+        } else if let Some(b) = bytes.strip_prefix(CHECKPOINT_MAGIC_1) {
+            (b, false)
+        } else {
+            return Err(MasterError::io(
+                &master_file,
+                "not a master checkpoint (bad magic)",
+            ));
+        };
+        let (state, rest): (MasterState, &[u8]) =
+            postcard::take_from_bytes(body).map_err(|e| MasterError::io(&master_file, e))?;
+        let timing: Option<Timing> = if with_timing {
+            Some(postcard::from_bytes(rest).map_err(|e| MasterError::io(&master_file, e))?)
+        } else {
+            None
+        };
         let mut scene = crate::scene::Scene::load(&state.scene)?;
         scene.set_out_dir(options.out_dir.as_ref().unwrap_or(&state.out_dir));
         let mut system = System::build(scene)?;
@@ -898,10 +940,27 @@ impl Master {
         m.history = state.history;
         m.acceleration.restore(&state.acceleration);
         m.stats = state.stats;
+        match &timing {
+            Some(t) => {
+                m.wall_before = Duration::from_secs_f64(t.loop_wall_s.max(0.0));
+                for (u, &(wall, steps)) in m.system.units.iter_mut().zip(&t.units) {
+                    u.wall = Duration::from_secs_f64(wall.max(0.0));
+                    u.steps = steps;
+                }
+            }
+            None => m.log.line(
+                "# a format-1 checkpoint: the wall time before it is unknown, so the summary's wall \
+                 times cover this process only (its step and iteration counts cover the whole run)",
+            )?,
+        }
         m.log.line(&format!(
-            "# resumed from {} at step {}",
+            "# resumed from {} at step {}{}",
             checkpoint.display(),
-            m.step
+            m.step,
+            timing.map_or(String::new(), |t| format!(
+                " after {:.6} s of loop wall time",
+                t.loop_wall_s
+            ))
         ))?;
         Ok(m)
     }

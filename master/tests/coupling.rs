@@ -313,6 +313,27 @@ fn resume_from_a_checkpoint_gives_the_same_results_as_an_uninterrupted_run() {
         step_lines(&std::fs::read_to_string(&resumed.coupling_log).unwrap())
     );
     assert_eq!(resumed.stats.iterations, full.stats.iterations);
+    // the summary covers the whole run: the doStep calls of the kept steps (those of steps
+    // 21-23 of the killed process are not), and the loop time before the checkpoint
+    for (r, f) in resumed.units.iter().zip(&full.units) {
+        assert_eq!((&r.0, r.2), (&f.0, f.2), "doStep calls of unit {}", r.0);
+    }
+    let log = std::fs::read_to_string(&resumed.coupling_log).unwrap();
+    let before: f64 = log
+        .lines()
+        .find_map(|l| {
+            l.split(" after ")
+                .nth(1)?
+                .strip_suffix(" s of loop wall time")
+        })
+        .expect("the resume line gives the earlier loop time")
+        .parse()
+        .unwrap();
+    assert!(
+        before > 0.0 && resumed.wall.as_secs_f64() >= before,
+        "{before} s before, {:?} in all",
+        resumed.wall
+    );
 }
 
 #[test]
