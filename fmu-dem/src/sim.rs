@@ -474,8 +474,13 @@ impl Sim {
             let dt = self.world_ref().config().time_step;
             let t = self.world_ref().time();
             let next = self.next_output_time();
+            // up to the engine step end nearest to the output time, where write_due_outputs
+            // writes it (tn ≤ t + k·dt + dt/2), so that a constant and a ramped seat force
+            // (one engine step at a time) write at the same step
             let k = match next {
-                Some(tn) if tn > t => (((tn - t) / dt - 1e-9).ceil() as u64).clamp(1, left),
+                Some(tn) if tn > t => {
+                    (((tn - t) / dt - 0.5 - 1e-9).ceil().max(1.0) as u64).clamp(1, left)
+                }
                 Some(_) => 1,
                 None => left,
             };

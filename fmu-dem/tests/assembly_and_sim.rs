@@ -218,6 +218,53 @@ fn probes_write_fabric_histogram_and_vtk_at_requested_times() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
+#[test]
+fn fabric_is_written_at_the_nearest_engine_step_whether_the_seat_force_is_held_or_ramped() {
+    // Iterative coupling with first-order hold steps the unit one engine step at a time (a
+    // ramped force) or in one go (a constant one); both must write the histogram at the same
+    // step, else a rolled-back iteration leaves a second file beside the accepted one.
+    let a = assembly();
+    let probe = |slope: f64, name: &str| {
+        let dir =
+            std::env::temp_dir().join(format!("fmu-dem-fabric-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let dt = Sim::new(a.clone(), SimOptions::default())
+            .unwrap()
+            .time_step();
+        let g = a.spec.geometry;
+        let options = SimOptions {
+            fabric: Some(dem_unit::probes::FabricSpec {
+                // 7.4 engine steps: nearest step end 7, first end at or after it 8
+                times: vec![7.4 * dt],
+                region: [
+                    -g.box_length,
+                    g.box_length,
+                    -1.0,
+                    1.0,
+                    0.0,
+                    g.depth_below_tie,
+                ],
+                bands: 4,
+            }),
+            output_dir: dir.display().to_string(),
+            ..SimOptions::default()
+        };
+        let mut s = Sim::new(a.clone(), options).unwrap();
+        s.advance(10.0 * dt, -500.0, slope).unwrap();
+        let mut files: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        files.sort();
+        let _ = std::fs::remove_dir_all(&dir);
+        (files, format!("fabric_t{:.5}.csv", 7.0 * dt))
+    };
+    let (held, nearest) = probe(0.0, "held");
+    let (ramped, _) = probe(1e3, "ramped");
+    assert_eq!(held, vec![nearest.clone()], "constant force");
+    assert_eq!(ramped, vec![nearest], "ramped force");
+}
+
 /// The shipped assembly is traffic-conditioned (docs/fmu-dem.md, "Conditioning"): one further
 /// ACELA pulse at the preset amplitude leaves a permanent settlement that is small compared with
 /// the pulse's elastic (recovered) displacement. Bound: 1/8 for a single pulse. The passage has 8
