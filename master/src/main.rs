@@ -156,6 +156,7 @@ fn main() -> Result<()> {
                 .run()
                 .with_context(|| format!("running resumed {}", checkpoint.display()))?;
             println!("{summary}");
+            write_summary(m.out_dir(), &summary)?;
         }
         Command::Check { scene } => {
             let s = Scene::load(&scene)?;

@@ -118,6 +118,17 @@ fn resume_after_a_kill_reproduces_the_uninterrupted_run() {
     let a = std::fs::read(full.parent().unwrap().join("out/results.csv")).unwrap();
     let b = std::fs::read(part.parent().unwrap().join("out/results.csv")).unwrap();
     assert_eq!(a, b);
+    // the resumed run leaves the summary `master report` reads, for the whole run
+    let summary = |scene: &std::path::Path| {
+        std::fs::read_to_string(scene.parent().unwrap().join("out/summary.toml"))
+            .unwrap()
+            .lines()
+            .filter(|l| l.starts_with("macro_steps") || l.starts_with("mean_iterations"))
+            .map(str::to_owned)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(summary(&full), summary(&part));
+    assert_eq!(summary(&part).len(), 2);
 }
 
 #[test]
