@@ -478,9 +478,7 @@ impl Sim {
             // writes it (tn ≤ t + k·dt + dt/2), so that a constant and a ramped seat force
             // (one engine step at a time) write at the same step
             let k = match next {
-                Some(tn) if tn > t => {
-                    (((tn - t) / dt - 0.5 - 1e-9).ceil().max(1.0) as u64).clamp(1, left)
-                }
+                Some(tn) if tn > t => (((tn - t) / dt - 0.5 - 1e-9).ceil() as u64).clamp(1, left),
                 Some(_) => 1,
                 None => left,
             };

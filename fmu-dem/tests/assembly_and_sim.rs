@@ -165,24 +165,29 @@ fn static_load_reaction_equals_load_plus_weight() {
     );
 }
 
+/// Fabric histograms at `times` of every contact below the tie's bottom, 4 bands.
+fn fabric_below_tie(a: &Assembly, times: Vec<f64>) -> dem_unit::probes::FabricSpec {
+    let g = a.spec.geometry;
+    dem_unit::probes::FabricSpec {
+        times,
+        region: [
+            -g.box_length,
+            g.box_length,
+            -1.0,
+            1.0,
+            0.0,
+            g.depth_below_tie,
+        ],
+        bands: 4,
+    }
+}
+
 #[test]
 fn probes_write_fabric_histogram_and_vtk_at_requested_times() {
     let a = assembly();
     let dir = std::env::temp_dir().join(format!("fmu-dem-probes-{}", std::process::id()));
-    let g = a.spec.geometry;
     let options = SimOptions {
-        fabric: Some(dem_unit::probes::FabricSpec {
-            times: vec![1e-3],
-            region: [
-                -g.box_length,
-                g.box_length,
-                -1.0,
-                1.0,
-                0.0,
-                g.depth_below_tie,
-            ],
-            bands: 4,
-        }),
+        fabric: Some(fabric_below_tie(&a, vec![1e-3])),
         vtk_times: vec![1e-3],
         output_dir: dir.display().to_string(),
         ..SimOptions::default()
@@ -231,21 +236,9 @@ fn fabric_is_written_at_the_nearest_engine_step_whether_the_seat_force_is_held_o
         let dt = Sim::new(a.clone(), SimOptions::default())
             .unwrap()
             .time_step();
-        let g = a.spec.geometry;
         let options = SimOptions {
-            fabric: Some(dem_unit::probes::FabricSpec {
-                // 7.4 engine steps: nearest step end 7, first end at or after it 8
-                times: vec![7.4 * dt],
-                region: [
-                    -g.box_length,
-                    g.box_length,
-                    -1.0,
-                    1.0,
-                    0.0,
-                    g.depth_below_tie,
-                ],
-                bands: 4,
-            }),
+            // 7.4 engine steps: nearest step end 7, first end at or after it 8
+            fabric: Some(fabric_below_tie(&a, vec![7.4 * dt])),
             output_dir: dir.display().to_string(),
             ..SimOptions::default()
         };

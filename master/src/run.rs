@@ -147,7 +147,7 @@ impl std::fmt::Display for Summary {
 
 /// Time spent before a checkpoint, so that a resumed run's summary covers the whole run
 /// (written after [`MasterState`] since checkpoint format 2).
-#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[derive(Debug, Serialize, Deserialize)]
 struct Timing {
     /// Wall time of the time loop up to the checkpoint, over every earlier process, s.
     loop_wall_s: f64,

@@ -225,16 +225,22 @@ fn dem_runs_report_particles_fabric_maximum_and_missing_runs() {
     );
 }
 
-#[test]
-fn spacing_study_naming_an_unknown_run_is_refused() {
+/// The error of reading a report set with one run ("DEM, 0.61 m"), `head` before its table and
+/// `run_extra` inside it.
+fn refusal(head: &str, run_extra: &str) -> String {
     let tmp = tempfile::tempdir().unwrap();
     let path = tmp.path().join("set.toml");
     std::fs::write(
         &path,
-        "title = \"t\"\nspacing_study = [\"DEM, 0.51 m\"]\n[[run]]\nlabel = \"DEM, 0.61 m\"\nresults = \"r.csv\"\nmodel = \"dem\"\nspacing = 0.61\ndisplacement = \"u\"\nacceleration = \"a\"\nreaction = \"f\"\n",
+        format!("title = \"t\"\n{head}[[run]]\nlabel = \"DEM, 0.61 m\"\nresults = \"r.csv\"\nmodel = \"dem\"\nspacing = 0.61\ndisplacement = \"u\"\nacceleration = \"a\"\nreaction = \"f\"\n{run_extra}"),
     )
     .unwrap();
-    let e = ReportSet::read(&path).unwrap_err().to_string();
+    ReportSet::read(&path).unwrap_err().to_string()
+}
+
+#[test]
+fn spacing_study_naming_an_unknown_run_is_refused() {
+    let e = refusal("spacing_study = [\"DEM, 0.51 m\"]\n", "");
     assert!(
         e.contains("spacing_study: no run labelled 'DEM, 0.51 m'"),
         "{e}"
@@ -316,14 +322,7 @@ fn until_measures_a_run_as_if_its_results_stopped_there() {
 
 #[test]
 fn until_must_be_a_positive_time() {
-    let tmp = tempfile::tempdir().unwrap();
-    let path = tmp.path().join("set.toml");
-    std::fs::write(
-        &path,
-        "title = \"t\"\n[[run]]\nlabel = \"DEM, 0.61 m\"\nresults = \"r.csv\"\nmodel = \"dem\"\nspacing = 0.61\ndisplacement = \"u\"\nacceleration = \"a\"\nreaction = \"f\"\nuntil = -0.3\n",
-    )
-    .unwrap();
-    let e = ReportSet::read(&path).unwrap_err().to_string();
+    let e = refusal("", "until = -0.3\n");
     assert!(
         e.contains("run 'DEM, 0.61 m': until must be a time > 0 s, not -0.3"),
         "{e}"

@@ -305,13 +305,10 @@ fn main() -> Result<()> {
                 "--bin",
                 "ballast",
             ]))?;
-            let dir = ws.root.join(out_dir);
-            std::fs::create_dir_all(&dir)?;
-            // a copy, so that a rebuild during the hours of the chain leaves it alone
-            let ballast = dir.join("ballast");
-            std::fs::copy(ws.target.join("release").join("ballast"), &ballast)
-                .context("copying the ballast binary")?;
-            let last = medium::build(&ballast, &dir)?;
+            let last = medium::build(
+                &ws.target.join("release").join("ballast"),
+                &ws.root.join(out_dir),
+            )?;
             println!("medium assembly: {}", last.display());
             Ok(())
         }

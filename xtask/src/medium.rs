@@ -116,9 +116,13 @@ fn chain(dir: &Path) -> Vec<Step> {
     ]
 }
 
-/// Runs the chain into `dir` with the `ballast` binary `ballast`; returns the final file.
-pub fn build(ballast: &Path, dir: &Path) -> Result<PathBuf> {
+/// Runs the chain into `dir` with a copy of the `ballast` binary `built` (so that a rebuild
+/// during the hours of the chain leaves it alone); returns the final file.
+pub fn build(built: &Path, dir: &Path) -> Result<PathBuf> {
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let ballast = dir.join("ballast");
+    std::fs::copy(built, &ballast)
+        .with_context(|| format!("copying {} to {}", built.display(), ballast.display()))?;
     let steps = chain(dir);
     let n = steps.len();
     for (k, step) in steps.iter().enumerate() {
@@ -143,7 +147,7 @@ pub fn build(ballast: &Path, dir: &Path) -> Result<PathBuf> {
                 )
             })?;
         }
-        crate::run(Command::new(ballast).args(&step.args))?;
+        crate::run(Command::new(&ballast).args(&step.args))?;
         std::fs::write(&done, format!("{:?}\n", step.args))
             .with_context(|| format!("writing {}", done.display()))?;
     }
