@@ -1,7 +1,8 @@
 //! Quick single-thread timing of the dem-bench packings, per CPU-second, with a hash of the
 //! final state (to check that a refactor is bit-identical). Not part of the test suite.
 //! Usage: `quickbench spheres|polyhedra STEPS [THREADS]` (needs the dem-bench cache);
-//! `QB_PROFILE=1` turns on the split stage timing.
+//! `QB_PROFILE=1` turns on the split stage timing; `QB_NO_REUSE=1` turns the common-plane
+//! reuse off (the hash must not change).
 use dem::*;
 use std::hash::{Hash, Hasher};
 fn cpu() -> f64 {
@@ -61,12 +62,16 @@ fn main() {
         w.initialize().unwrap();
         // QB_PROFILE=1: split narrow-phase / contact-law timing (must not change the hash)
         w.set_profiling(std::env::var("QB_PROFILE").is_ok());
+        w.set_plane_reuse(std::env::var("QB_NO_REUSE").is_err());
         w.run(30).unwrap();
+        let r0 = w.plane_reuse_counts();
         let c0 = cpu();
         let t0 = std::time::Instant::now();
         w.run(steps).unwrap();
         let c = cpu() - c0;
         let wall = t0.elapsed().as_secs_f64();
+        let r1 = w.plane_reuse_counts();
+        let (reused, searched) = (r1[0] - r0[0], r1[1] - r0[1]);
         let mut h = std::collections::hash_map::DefaultHasher::new();
         postcard::to_allocvec(w.state()).unwrap().hash(&mut h);
         // the motion alone (poses, velocities, forces), without the lists and their caches
@@ -83,13 +88,14 @@ fn main() {
         .unwrap()
         .hash(&mut m);
         println!(
-            "{name} {threads}t: {:.3} M/CPU-s ({:.2} s CPU, {:.0} % share), hash {:016x}, motion {:016x}, {} listed pairs",
+            "{name} {threads}t: {:.3} M/CPU-s ({:.2} s CPU, {:.0} % share), hash {:016x}, motion {:016x}, {} listed pairs, {:.1} % of the evaluated polyhedron pairs reused their plane",
             10080.0 * steps as f64 / c / 1e6,
             c,
             100.0 * c / wall / threads as f64,
             h.finish(),
             m.finish(),
-            st.pairs.len()
+            st.pairs.len(),
+            100.0 * reused as f64 / (reused + searched).max(1) as f64
         );
     });
 }

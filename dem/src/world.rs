@@ -12,9 +12,10 @@ use crate::contact_law::{contact_force, release, rocking_damping, ContactHistory
 use crate::error::DemError;
 use crate::integrator::{drift, half_kick, local_damping, world_inertia_mul};
 use crate::math::{Mat3, Quat, Vec3};
+use crate::narrow_phase::reuse::relative_steps;
 use crate::narrow_phase::{
-    polyhedron_plane, polyhedron_polyhedron_with, polyhedron_sphere, sphere_plane, sphere_sphere,
-    ContactGeometry, Pose, Topology,
+    polyhedron_plane, polyhedron_polyhedron_tracked, polyhedron_polyhedron_with, polyhedron_sphere,
+    sphere_plane, sphere_sphere, ContactGeometry, Pose, Topology, Track,
 };
 use crate::probes::{AccelerationSample, ContactRecord, Counterpart, Profile};
 use crate::shape::Shape;
@@ -230,7 +231,25 @@ struct Scratch {
     /// Per listed pair: the pair is provably still apart while `motion_i + motion_j` stays
     /// below this (m); −∞ = evaluate.
     apart_until: Vec<f64>,
+    /// Per listed pair: the common-plane reuse record of a touching polyhedron pair.
+    track: Vec<Track>,
+    /// Reused and searched evaluations of the records dropped so far.
+    reuse_counts: [u64; 2],
     valid: bool,
+}
+
+impl Scratch {
+    /// Drops the reuse records (their caches are discarded or their pairs rebuilt), keeping
+    /// their counts; the records are rebuilt at the next evaluation.
+    fn restart_tracks(&mut self) {
+        for t in &self.track {
+            self.reuse_counts[0] += t.reused as u64;
+            self.reuse_counts[1] += t.searched as u64;
+        }
+        let n = self.track.len();
+        self.track.clear();
+        self.track.resize(n, Track::default());
+    }
 }
 
 /// A DEM world.
@@ -249,6 +268,8 @@ pub struct World {
     prepared: bool,
     needs_rebuild: bool,
     profiling: bool,
+    /// See [`World::set_plane_reuse`].
+    plane_reuse: bool,
     profile: Profile,
     traced: Vec<usize>,
     trace: Vec<AccelerationSample>,
@@ -306,6 +327,10 @@ struct Ctx<'a> {
     motion: &'a [f64],
     walls: &'a [Wall],
     contacts: &'a ContactTable,
+    /// Whether touching polyhedron pairs reuse their common plane under a motion bound.
+    reuse: bool,
+    /// Step of the drift that led to this configuration (s; 0 when none, e.g. a restore).
+    dt: f64,
 }
 
 impl Ctx<'_> {
@@ -364,6 +389,7 @@ impl Ctx<'_> {
         j: usize,
         h: &mut ContactHistory,
         apart_until: &mut f64,
+        track: &mut Track,
     ) -> Option<ContactGeometry> {
         let (pi, pj) = (&self.hot[i], &self.hot[j]);
         if !(pi.poly && pj.poly) {
@@ -379,15 +405,34 @@ impl Ctx<'_> {
         if moved < *apart_until {
             return None;
         }
-        match polyhedron_polyhedron_with(
-            a,
+        let (ta, tb) = (
             &self.topology[pi.shape as usize],
-            &self.pose(i),
-            b,
             &self.topology[pj.shape as usize],
-            &self.pose(j),
-            &mut h.plane,
-        ) {
+        );
+        let (pose_i, pose_j) = (self.pose(i), self.pose(j));
+        let found = if self.reuse {
+            let steps = relative_steps(
+                [pose_i.x, pose_j.x],
+                [self.velocity[i], self.velocity[j]],
+                [self.angular_velocity[i], self.angular_velocity[j]],
+                [pi.radius, pj.radius],
+                self.dt,
+            );
+            polyhedron_polyhedron_tracked(
+                a,
+                ta,
+                &pose_i,
+                b,
+                tb,
+                &pose_j,
+                &mut h.plane,
+                track,
+                steps,
+            )
+        } else {
+            polyhedron_polyhedron_with(a, ta, &pose_i, b, tb, &pose_j, &mut h.plane)
+        };
+        match found {
             Ok(g) => {
                 *apart_until = f64::NEG_INFINITY;
                 Some(g)
@@ -636,6 +681,7 @@ impl World {
             prepared: false,
             needs_rebuild: true,
             profiling: false,
+            plane_reuse: true,
             profile: Profile::default(),
             traced: Vec::new(),
             trace: Vec::new(),
@@ -1075,11 +1121,27 @@ impl World {
             self.profile = profile;
             // the separation bounds belong to the caches just discarded
             self.scratch.apart_until.fill(f64::NEG_INFINITY);
+            self.scratch.restart_tracks();
             r?;
         } else {
             self.prepared = false;
         }
         Ok(())
+    }
+
+    /// Turns the common-plane reuse of touching polyhedron pairs on (the default) or off. Both
+    /// give the same state bit for bit; off is there to show that, and to time it.
+    pub fn set_plane_reuse(&mut self, on: bool) {
+        self.plane_reuse = on;
+    }
+
+    /// Evaluations of polyhedron pairs evaluated every step so far: `[reused, searched]` (a
+    /// reused one re-evaluated only its cached feature, see [`World::set_plane_reuse`]).
+    pub fn plane_reuse_counts(&self) -> [u64; 2] {
+        let s = &self.scratch;
+        s.track.iter().fold(s.reuse_counts, |c, t| {
+            [c[0] + t.reused as u64, c[1] + t.searched as u64]
+        })
     }
 
     /// Turns on the split narrow-phase / contact-law timing (results are unchanged).
@@ -1228,6 +1290,8 @@ impl World {
         s.apart_until.clear();
         s.apart_until
             .resize(self.state.pairs.len(), f64::NEG_INFINITY);
+        s.restart_tracks();
+        s.track.resize(self.state.pairs.len(), Track::default());
         s.valid = true;
     }
 
@@ -1319,6 +1383,7 @@ impl World {
             contact_torque,
             motion,
             apart_until,
+            track,
             ..
         } = &mut self.scratch;
         let ctx = Ctx {
@@ -1332,6 +1397,8 @@ impl World {
             motion: &*motion,
             walls: &self.walls,
             contacts: &self.contacts,
+            reuse: self.plane_reuse,
+            dt: dt_shear,
         };
         if self.profiling {
             geometry.resize(pairs.len(), None);
@@ -1340,9 +1407,11 @@ impl World {
                 .par_iter_mut()
                 .zip(geometry.par_iter_mut())
                 .zip(apart_until.par_iter_mut())
+                .zip(track.par_iter_mut())
                 .with_min_len(PAR_MIN_LEN)
-                .for_each(|((p, g), until)| {
-                    *g = ctx.pair_geometry_skip(p.i as usize, p.j as usize, &mut p.history, until)
+                .for_each(|(((p, g), until), tr)| {
+                    let (i, j) = (p.i as usize, p.j as usize);
+                    *g = ctx.pair_geometry_skip(i, j, &mut p.history, until, tr)
                 });
             wall_pairs
                 .par_iter_mut()
@@ -1405,10 +1474,11 @@ impl World {
         } else if serial {
             contact_force.fill(Vec3::ZERO);
             contact_torque.fill(Vec3::ZERO);
-            for ((p, out), until) in pairs
+            for (((p, out), until), tr) in pairs
                 .iter_mut()
                 .zip(pair_out.iter_mut())
                 .zip(apart_until.iter_mut())
+                .zip(track.iter_mut())
             {
                 let (i, j) = (p.i as usize, p.j as usize);
                 // a pair known to stay apart (finite only for polyhedron pairs, whose history
@@ -1423,7 +1493,7 @@ impl World {
                     }
                     continue;
                 }
-                let g = ctx.pair_geometry_skip(i, j, &mut p.history, until);
+                let g = ctx.pair_geometry_skip(i, j, &mut p.history, until, tr);
                 if g.is_none() {
                     // The gather adds this pair's zeros; skipping them gives the same bits, as
                     // a sum started at +0 never becomes −0 (x ± 0 = x for every other x).
@@ -1453,8 +1523,9 @@ impl World {
                 .par_iter_mut()
                 .zip(pair_out.par_iter_mut())
                 .zip(apart_until.par_iter_mut())
+                .zip(track.par_iter_mut())
                 .with_min_len(PAR_MIN_LEN)
-                .for_each(|((p, out), until)| {
+                .for_each(|(((p, out), until), tr)| {
                     let (i, j) = (p.i as usize, p.j as usize);
                     if ctx.motion[i] + ctx.motion[j] < *until {
                         *out = PairOut::default();
@@ -1466,7 +1537,7 @@ impl World {
                             .unwrap_or_default();
                         return;
                     }
-                    let g = ctx.pair_geometry_skip(i, j, &mut p.history, until);
+                    let g = ctx.pair_geometry_skip(i, j, &mut p.history, until, tr);
                     *out = ctx.pair_law(i, j, g, &mut p.history, dt_shear);
                 });
             wall_pairs
@@ -1789,6 +1860,8 @@ impl World {
             motion: &self.scratch.motion,
             walls: &self.walls,
             contacts: &self.contacts,
+            reuse: false,
+            dt: 0.0,
         };
         let s = &self.scratch;
         for (k, pc) in st.pairs.iter().enumerate() {

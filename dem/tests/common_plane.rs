@@ -452,3 +452,97 @@ fn random_trajectories_warm_start_overlap_is_the_minimum() {
     eprintln!("warm-started steps at the global minimum: {global} of {total}");
     assert!(global as f64 >= 0.98 * total as f64, "{global} of {total}");
 }
+
+/// Common-plane reuse (`polyhedron_polyhedron_tracked`): along slow warm-started trajectories
+/// of both bodies (translating and tumbling, the overlap following a target), the tracked
+/// evaluation gives the same contact and cache as the search, bit for bit, at every step; the
+/// slow ones reuse the plane in most steps, the fast ones fall back to the search.
+#[test]
+fn tracked_reuse_gives_the_search_result_bit_for_bit() {
+    use dem::narrow_phase::{
+        polyhedron_polyhedron_tracked, reuse::relative_steps, Topology, Track,
+    };
+    let mut rng = Rng::new(0x5eed_0003);
+    let dt = 1e-5;
+    let (mut reused, mut steps_total) = (0u64, 0u64);
+    let (mut slow_reused, mut slow_total) = (0u64, 0u64);
+    for t in 0..40 {
+        let a = random_shape(&mut rng);
+        let b = random_shape(&mut rng);
+        let (ta, tb) = (Topology::of(&a), Topology::of(&b));
+        let mut pa = Pose {
+            x: Vec3::new(0.3, -0.2, 0.1),
+            r: rng.rotation().to_matrix(),
+            s: 1.0,
+        };
+        let dir = rng.unit_vector();
+        let mut pb = Pose {
+            x: pa.x + dir * (a.bounding_radius + b.bounding_radius),
+            r: rng.rotation().to_matrix(),
+            s: 1.0,
+        };
+        // start at the target overlap
+        for _ in 0..3 {
+            let (e, n) = exact_min(&a, &pa, &b, &pb);
+            pb.x -= n * (3e-4 - e);
+        }
+        // every fourth trajectory fast (up to 1e-2 rad per step), the others slow
+        let slow = t % 4 != 0;
+        let scale = if slow { 1e-5 } else { 1e-2 };
+        let (axis_a, axis_b) = (rng.unit_vector(), rng.unit_vector());
+        let (rate_a, rate_b) = (rng.range(0.0, scale), rng.range(0.0, scale));
+        let drift_a = rng.unit_vector() * rng.range(0.0, 1e-3 * scale);
+        let slide = rng.unit_vector() * rng.range(0.0, 1e-2 * scale);
+        let (mut plain, mut tracked) = (PlaneCache::default(), PlaneCache::default());
+        let mut track = Track::default();
+        for step in 0..400 {
+            let target = 3e-4 + 1e-4 * (step as f64 * 1e-3).sin();
+            let (e, n) = exact_min(&a, &pa, &b, &pb);
+            let xb = pb.x - n * (target - e) * 0.1 + slide;
+            let (qa, qb) = (
+                Quat::from_axis_angle(axis_a, rate_a),
+                Quat::from_axis_angle(axis_b, rate_b),
+            );
+            let (va, vb) = (drift_a * (1.0 / dt), (xb - pb.x) * (1.0 / dt));
+            pa.x += drift_a;
+            pb.x = xb;
+            pa.r = qa.to_matrix().mul_mat(&pa.r);
+            pb.r = qb.to_matrix().mul_mat(&pb.r);
+            let steps = relative_steps(
+                [pa.x, pb.x],
+                [va, vb],
+                [axis_a * (rate_a / dt), axis_b * (rate_b / dt)],
+                [a.bounding_radius, b.bounding_radius],
+                dt,
+            );
+            let before = track.reused;
+            let g0 = polyhedron_polyhedron(&a, &pa, &b, &pb, &mut plain);
+            let g1 = polyhedron_polyhedron_tracked(
+                &a,
+                &ta,
+                &pa,
+                &b,
+                &tb,
+                &pb,
+                &mut tracked,
+                &mut track,
+                steps,
+            )
+            .ok();
+            assert_eq!(g0, g1, "trajectory {t} step {step}: contacts differ");
+            assert_eq!(plain, tracked, "trajectory {t} step {step}: caches differ");
+            let r = (track.reused - before) as u64;
+            reused += r;
+            steps_total += 1;
+            if slow {
+                slow_reused += r;
+                slow_total += 1;
+            }
+        }
+    }
+    eprintln!("reused {reused} of {steps_total} steps ({slow_reused} of {slow_total} slow)");
+    assert!(
+        slow_reused as f64 > 0.5 * slow_total as f64,
+        "{slow_reused} of {slow_total}"
+    );
+}

@@ -74,3 +74,30 @@ fn restored_state_continues_exactly_and_serializes_byte_exactly() {
     let second = postcard::to_allocvec(w.state()).unwrap();
     assert_eq!(first, second);
 }
+
+/// The common-plane reuse of touching polyhedron pairs changes nothing: a settling pile run
+/// with it and without it ends in the same state, byte for byte, and in its last steps most
+/// evaluated pairs reused their plane.
+#[test]
+fn plane_reuse_gives_the_same_state_byte_for_byte() {
+    let kind = ParticleKind::Polyhedron {
+        vertices: 14,
+        library: 8,
+    };
+    let run = |reuse: bool| {
+        let mut w = scene(kind, 300);
+        w.set_plane_reuse(reuse);
+        w.run(30000).unwrap();
+        let c0 = w.plane_reuse_counts();
+        w.run(2000).unwrap();
+        let c1 = w.plane_reuse_counts();
+        let share = (c1[0] - c0[0]) as f64 / ((c1[0] + c1[1]) - (c0[0] + c0[1])).max(1) as f64;
+        (postcard::to_allocvec(w.state()).unwrap(), share)
+    };
+    let (with, share) = run(true);
+    let (without, none) = run(false);
+    assert_eq!(with, without, "reuse on vs off");
+    assert_eq!(none, 0.0);
+    eprintln!("share of evaluations that reused the plane in steps 30000-32000: {share:.3}");
+    assert!(share > 0.2, "reuse share {share}");
+}

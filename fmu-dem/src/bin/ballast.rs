@@ -524,15 +524,18 @@ fn bench(path: &std::path::Path, duration: f64) -> Result<()> {
         pulse.amplitude,
         pulse.duration
     );
-    println!("| threads | simulated (s) | wall (s) | wall per simulated s | particle-steps/s |");
-    println!("|---|---|---|---|---|");
+    println!("| threads | plane reuse | simulated (s) | wall (s) | wall per simulated s | particle-steps/s | evaluations reused |");
+    println!("|---|---|---|---|---|---|---|");
     let mut per_second = Vec::new();
-    for threads in [1usize, 2] {
+    // the 1-thread run once more without the common-plane reuse, last (same state: the
+    // rows must agree on every number but the time)
+    for (threads, reuse) in [(1usize, true), (2, true), (1, false)] {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()?;
-        let (wall, steps) = pool.install(|| -> Result<(f64, f64)> {
+        let (wall, steps, share) = pool.install(|| -> Result<(f64, f64, f64)> {
             let mut s = Sim::new(a.clone(), SimOptions::default())?;
+            s.engine()?.set_plane_reuse(reuse);
             let h = 1e-3;
             let n = (duration / h).round() as usize;
             let t0 = Instant::now();
@@ -540,13 +543,18 @@ fn bench(path: &std::path::Path, duration: f64) -> Result<()> {
                 let t = k as f64 * h;
                 s.advance(h, pulse.force(t + 0.5 * h), 0.0)?;
             }
-            Ok((t0.elapsed().as_secs_f64(), duration / s.time_step()))
+            let wall = t0.elapsed().as_secs_f64();
+            let [reused, searched] = s.engine()?.plane_reuse_counts();
+            let share = reused as f64 / (reused + searched).max(1) as f64;
+            Ok((wall, duration / s.time_step(), share))
         })?;
         let ps = wall / duration;
         per_second.push(ps);
         println!(
-            "| {threads} | {duration} | {wall:.2} | {ps:.1} | {:.3e} |",
-            steps * a.particles.len() as f64 / wall
+            "| {threads} | {} | {duration} | {wall:.2} | {ps:.1} | {:.3e} | {:.1} % |",
+            if reuse { "on" } else { "off" },
+            steps * a.particles.len() as f64 / wall,
+            100.0 * share
         );
     }
     // save + restore as the FMU does it (clone_from of the model)

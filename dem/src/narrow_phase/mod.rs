@@ -17,7 +17,9 @@
 //!   `is_local_minimum`), otherwise — no candidate left, or only a poor one, as when an edge–edge
 //!   axis of nearly parallel edges turns faster than the bodies — the exhaustive search decides;
 //! - a separated pair whose cached axis still separates (`δ < 0`): nothing else (one support
-//!   evaluation per body).
+//!   evaluation per body);
+//! - a touching pair whose search provably keeps its feature, by a budget of relative motion
+//!   ([`reuse`]): the cached feature alone, with the search's arithmetic (same bits).
 //!
 //! The plane lies midway between the two support planes; the overlap is `δ(n*)`; the contact
 //! point is the depth-weighted centroid of the incident face clipped by the reference face (face
@@ -29,6 +31,9 @@
 use crate::math::{Mat3, Vec3};
 use crate::shape::{ConvexPolyhedron, MAX_FACE_VERTICES, MAX_VERTICES};
 use serde::{Deserialize, Serialize};
+
+pub mod reuse;
+pub use reuse::Track;
 
 /// Geometry of one contact: unit normal from the first to the second body, overlap (m, > 0
 /// when touching) and the contact point (m, world frame, on the common plane).
@@ -677,6 +682,71 @@ pub fn polyhedron_polyhedron_with(
     pb: &Pose,
     cache: &mut PlaneCache,
 ) -> Result<ContactGeometry, f64> {
+    common_plane::<false>(
+        a,
+        ta,
+        pa,
+        b,
+        tb,
+        pb,
+        cache,
+        &mut Track::default(),
+        [f64::NAN; 2],
+        [0.0; 3],
+    )
+}
+
+/// `polyhedron_polyhedron_with` for a pair evaluated every step, `steps` the bounds on this
+/// step's relative motion ([`reuse::relative_steps`]): while the motion accumulated in `track`
+/// stays below its budget the cached feature is provably what the search would return, and
+/// only it is re-evaluated (see [`reuse`]). The result is the same bit for bit.
+#[allow(clippy::too_many_arguments)]
+pub fn polyhedron_polyhedron_tracked(
+    a: &ConvexPolyhedron,
+    ta: &Topology,
+    pa: &Pose,
+    b: &ConvexPolyhedron,
+    tb: &Topology,
+    pb: &Pose,
+    cache: &mut PlaneCache,
+    track: &mut Track,
+    steps: [f64; 3],
+) -> Result<ContactGeometry, f64> {
+    let previous = track.moved;
+    let base = if previous[0].is_nan() {
+        [0.0; 2]
+    } else {
+        previous
+    };
+    track.moved = [base[0] + steps[0], base[1] + steps[1]];
+    if track.moved[track.frame as usize] < track.until && steps[2] < track.turn_until {
+        if let Some(g) = reuse::reevaluate(a, pa, b, pb, cache, track.incident) {
+            track.reused += 1;
+            return Ok(g);
+        }
+    }
+    track.until = f64::NEG_INFINITY;
+    track.searched += 1;
+    common_plane::<true>(a, ta, pa, b, tb, pb, cache, track, previous, steps)
+}
+
+/// The common-plane search; with `TRACK`, a touching pair whose certified local result is its
+/// cached feature also gets a reuse budget, counted from `previous` (the relative motion at
+/// the evaluation that left the cached normal; NaN: none).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn common_plane<const TRACK: bool>(
+    a: &ConvexPolyhedron,
+    ta: &Topology,
+    pa: &Pose,
+    b: &ConvexPolyhedron,
+    tb: &Topology,
+    pb: &Pose,
+    cache: &mut PlaneCache,
+    track: &mut Track,
+    previous: [f64; 2],
+    steps: [f64; 3],
+) -> Result<ContactGeometry, f64> {
     // Bounding spheres apart: separated. For a pair that was apart the outcome is the same as
     // the search below would give (a pair that was apart is declared touching only by the
     // exhaustive search); the cached axis is kept.
@@ -723,6 +793,29 @@ pub fn polyhedron_polyhedron_with(
         {
             best = Best::new();
             full_search(a, ta, pa, &mut fa, b, tb, pb, &mut fb, &mut best, true);
+        } else if TRACK && best.feature == cache.feature && best.overlap > 0.0 && track.wait == 0 {
+            // certified, touching, and the feature of the cached normal: the next steps may
+            // re-evaluate it alone while the pair moves less than the budget
+            // a face feature is watched from its own body, an edge pair from A
+            let frame = if matches!(best.feature, Feature::FaceB(_)) {
+                0
+            } else {
+                1
+            };
+            if let Some(g) = reuse::budget(
+                a, ta, pa, &mut fa, b, tb, pb, &mut fb, &sup, &best, reach, d2, frame, steps,
+            ) {
+                track.until = previous[frame as usize] + g.moved;
+                track.turn_until = g.turn;
+                track.frame = frame;
+                track.incident = g.incident;
+                track.backoff = 1;
+            } else {
+                track.wait = track.backoff;
+                track.backoff = (2 * track.backoff).min(reuse::MAX_BACKOFF);
+            }
+        } else if TRACK && track.wait > 0 {
+            track.wait -= 1;
         }
     } else {
         full_search(a, ta, pa, &mut fa, b, tb, pb, &mut fb, &mut best, true);
@@ -741,16 +834,29 @@ pub fn polyhedron_polyhedron_with(
         return Err(-best.overlap);
     }
     cache.touching = true;
-    let n = best.normal;
     let (point, patch) = contact_point(a, pa, b, pb, &best);
+    Ok(on_common_plane(a, pa, &best, point, patch))
+}
+
+/// The contact of a touching result: the point projected onto the plane midway between the
+/// two support planes.
+#[inline]
+fn on_common_plane(
+    a: &ConvexPolyhedron,
+    pa: &Pose,
+    best: &Best,
+    point: Vec3,
+    patch: Mat3,
+) -> ContactGeometry {
+    let n = best.normal;
     let s_a = support_max(a, pa, n);
     let mid = s_a - 0.5 * best.overlap;
-    Ok(ContactGeometry {
+    ContactGeometry {
         normal: n,
         overlap: best.overlap,
         point: point - n * (n.dot(point) - mid),
         patch,
-    })
+    }
 }
 
 /// Relative tolerance of the local-minimum certificate (support ties, foot on a boundary).
@@ -779,21 +885,11 @@ fn is_local_minimum(
     let len = a.bounding_radius * pa.s + b.bounding_radius * pb.s;
     match best.feature {
         Feature::Edges(ea, eb) => {
-            let e1 = &a.edges[ea as usize];
-            let e2 = &b.edges[eb as usize];
-            let p0 = pa.to_world(a.vertices[e1.a as usize]);
-            let d1 = pa.to_world(a.vertices[e1.b as usize]) - p0;
-            let q0 = pb.to_world(b.vertices[e2.a as usize]);
-            let d2 = pb.to_world(b.vertices[e2.b as usize]) - q0;
-            let r = p0 - q0;
-            let (aa, bb, ee) = (d1.dot(d1), d1.dot(d2), d2.dot(d2));
-            let (c, f) = (d1.dot(r), d2.dot(r));
-            let den = aa * ee - bb * bb;
-            if !(den > 1e-8 * aa * ee) {
+            let c = EdgeLines::of(a, pa, b, pb, ea as usize, eb as usize);
+            if !(c.den > 1e-8 * c.aa * c.ee) {
                 return false;
             }
-            let s = (bb * f - c * ee) / den;
-            let t = (aa * f - bb * c) / den;
+            let (s, t) = (c.s, c.t);
             let lo = -CERT_TOL;
             let hi = 1.0 + CERT_TOL;
             s >= lo && s <= hi && t >= lo && t <= hi
@@ -801,6 +897,47 @@ fn is_local_minimum(
         Feature::FaceA(f) => face_is_local_minimum(a, pa, f as usize, best.normal, b, pb, len),
         Feature::FaceB(g) => face_is_local_minimum(b, pb, g as usize, -best.normal, a, pa, len),
         _ => false,
+    }
+}
+
+/// Closest points of the lines of edge `ea` of A and `eb` of B (world): their parameters `s`,
+/// `t` along the edges (0 and 1 at the ends; inside both edges exactly when the edge-pair
+/// plane is a local minimum), the squared lengths and `den = aa ee − (d1·d2)²`.
+struct EdgeLines {
+    s: f64,
+    t: f64,
+    aa: f64,
+    ee: f64,
+    den: f64,
+}
+
+impl EdgeLines {
+    #[inline]
+    fn of(
+        a: &ConvexPolyhedron,
+        pa: &Pose,
+        b: &ConvexPolyhedron,
+        pb: &Pose,
+        ea: usize,
+        eb: usize,
+    ) -> Self {
+        let e1 = &a.edges[ea];
+        let e2 = &b.edges[eb];
+        let p0 = pa.to_world(a.vertices[e1.a as usize]);
+        let d1 = pa.to_world(a.vertices[e1.b as usize]) - p0;
+        let q0 = pb.to_world(b.vertices[e2.a as usize]);
+        let d2 = pb.to_world(b.vertices[e2.b as usize]) - q0;
+        let r = p0 - q0;
+        let (aa, bb, ee) = (d1.dot(d1), d1.dot(d2), d2.dot(d2));
+        let (c, f) = (d1.dot(r), d2.dot(r));
+        let den = aa * ee - bb * bb;
+        EdgeLines {
+            s: (bb * f - c * ee) / den,
+            t: (aa * f - bb * c) / den,
+            aa,
+            ee,
+            den,
+        }
     }
 }
 
@@ -1095,7 +1232,13 @@ fn face_contact_point(
     inc: &ConvexPolyhedron,
     pi: &Pose,
 ) -> (Vec3, Mat3) {
-    // incident face: most anti-parallel to nref (compared in the incident body's frame)
+    face_contact_point_on(refp, pr, rf, nref, inc, pi, incident_face(inc, pi, nref))
+}
+
+/// Incident face of `inc` for a reference normal `nref` (world): the face most anti-parallel
+/// to it, compared in the incident body's frame (the first of equals).
+#[inline]
+fn incident_face(inc: &ConvexPolyhedron, pi: &Pose, nref: Vec3) -> usize {
     let nl = pi.r.tr_mul_vec(nref);
     let mut g_best = 0;
     let mut dmin = f64::INFINITY;
@@ -1106,6 +1249,20 @@ fn face_contact_point(
             g_best = g;
         }
     }
+    g_best
+}
+
+/// `face_contact_point` with the incident face `g_best` given.
+#[allow(clippy::too_many_arguments)]
+fn face_contact_point_on(
+    refp: &ConvexPolyhedron,
+    pr: &Pose,
+    rf: usize,
+    nref: Vec3,
+    inc: &ConvexPolyhedron,
+    pi: &Pose,
+    g_best: usize,
+) -> (Vec3, Mat3) {
     let mut buf_a: ClipBuf = [Vec3::ZERO; 2 * MAX_FACE_VERTICES];
     let mut buf_b: ClipBuf = [Vec3::ZERO; 2 * MAX_FACE_VERTICES];
     let lp = inc.face_loop(g_best);

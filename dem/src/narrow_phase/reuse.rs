@@ -1,0 +1,543 @@
+//! Reuse of a touching pair's common plane under a motion bound.
+//!
+//! In a settled or slowly loaded pile most touching pairs keep their feature (face or edge
+//! pair) for many steps, and the local search re-derives it every step: support projections of
+//! both bodies, the ε band, its candidates and the local-minimum certificate. What the search
+//! decides is a set of strict inequalities between continuous functions of the two poses (band
+//! membership of every vertex, which candidate overlap is smallest, the certificate, the
+//! incident face). When the search keeps the cached feature, [`budget`] measures how far each
+//! inequality is from flipping and divides by a bound on how fast it can change, giving two
+//! budgets: the pair's relative motion (m, any point of one body in the other's frame, from
+//! [`relative_steps`]; a face is watched from its own body, where its normal does not turn) and
+//! the bodies' rotation in one step (rad; the band is taken along the previous step's normal,
+//! which turns with the world). While both hold, the search would keep the feature again, so
+//! [`reevaluate`] computes only its overlap, normal and contact point, with the same arithmetic
+//! as the search: the state is the same bit for bit. The world's separation skip is the same
+//! idea for pairs that are apart.
+//!
+//! Rates (per metre of relative motion `m`; `r` the moving body's bounding radius, `D = 2 (r_A +
+//! r_B)` the longest chord between two touching bodies, `φ` the angle of an edge pair):
+//! - the moving body turns by at most `m / r`; an edge-pair axis by at most `2 θ / sin φ`;
+//! - the support overlap `δ(n)` changes by at most `m` for a fixed `n` and by `D` per radian of
+//!   `n`; a triple product of unit vectors by at most twice the rotation.
+//!
+//! Each rate is doubled (`SAFETY`) to cover second-order terms, and each margin loses a
+//! rounding allowance first.
+
+use super::*;
+
+/// Factor on every rate (second-order terms of the rotation bounds, rounding of the rates).
+const SAFETY: f64 = 2.0;
+/// Rounding allowance of a margin: absolute (m or −) and per metre of the pair's radii.
+const ROUND_ABS: f64 = 1e-12;
+const ROUND_REL: f64 = 1e-9;
+/// Edge pairs at an angle below this are never reused (the axis is ill-conditioned).
+const MIN_SIN: f64 = 1e-3;
+/// A budget is worth computing only when it covers this many steps like the present one.
+const WORTH: f64 = 2.0;
+
+/// Reuse record of one listed pair (world scratch, never saved: a list build or a restore
+/// starts it afresh).
+#[derive(Clone, Copy, Debug)]
+pub struct Track {
+    /// Relative motion bounds (m) since the record started: `[A in B's frame, B in A's frame]`,
+    /// the largest displacement of any point of the moving body (NaN before the first step).
+    pub moved: [f64; 2],
+    /// Value of `moved[frame]` below which the cached feature is what the search would return.
+    pub until: f64,
+    /// Largest rotation of the two bodies in one step (rad) for which that holds.
+    pub turn_until: f64,
+    /// Which bound `until` is in: 0 = A moves (B fixed), 1 = B moves.
+    pub frame: u8,
+    /// Incident face of a face feature's contact patch.
+    pub incident: u16,
+    /// Steps to wait before the next budget, and the wait after the next refusal: a budget
+    /// that would not pay costs about one search, so a refused pair backs off (up to
+    /// `MAX_BACKOFF` steps) instead of trying every step.
+    pub wait: u8,
+    pub backoff: u8,
+    /// Evaluations of this record that reused the feature, and that searched.
+    pub reused: u32,
+    pub searched: u32,
+}
+
+/// Longest wait (steps) between two budget attempts of a pair.
+pub const MAX_BACKOFF: u8 = 16;
+
+impl Default for Track {
+    fn default() -> Self {
+        Track {
+            moved: [f64::NAN; 2],
+            until: f64::NEG_INFINITY,
+            turn_until: f64::NEG_INFINITY,
+            frame: 0,
+            incident: 0,
+            wait: 0,
+            backoff: 1,
+            reused: 0,
+            searched: 0,
+        }
+    }
+}
+
+/// This step's motion of a pair, `[A in B's frame, B in A's frame, rotation]`: bounds on how
+/// far any point of A moves relative to B and of B relative to A (m), and on the two bodies'
+/// rotations in the world (rad), over one step of length `dt` with centroids `x`, velocities
+/// `v`, angular velocities `w` and bounding radii `r` of A and B. B moves in A's frame at most
+/// at `|Δv − ω_A × c| + |Δω| r_B` (`c` from A to B); the second-order part of the discrete
+/// rotations (`|ω| dt` ≪ 1) is allowed for.
+#[inline]
+pub fn relative_steps(x: [Vec3; 2], v: [Vec3; 2], w: [Vec3; 2], r: [f64; 2], dt: f64) -> [f64; 3] {
+    let c = x[1] - x[0];
+    let dv = v[1] - v[0];
+    let dw = (w[1] - w[0]).norm();
+    let (wa, wb) = (w[0].norm(), w[1].norm());
+    let second = 8.0 * (wa + wb) * (wa + wb) * dt * dt * (c.norm() + r[0] + r[1]);
+    let round = 1e-15 * (1.0 + x[0].max_abs() + x[1].max_abs());
+    let a_in_b = ((dv - w[1].cross(c)).norm() + dw * r[0]) * dt;
+    let b_in_a = ((dv - w[0].cross(c)).norm() + dw * r[1]) * dt;
+    [
+        a_in_b * (1.0 + 1e-12) + second + round,
+        b_in_a * (1.0 + 1e-12) + second + round,
+        1.1 * (wa + wb) * dt,
+    ]
+}
+
+/// The cached feature re-evaluated alone, as the search evaluates it; `None` when it no longer
+/// overlaps (the caller then searches). `cache` changes only on `Some`.
+///
+/// The search would first test the support overlap `δ(n')` along the previous step's normal
+/// `n'`. While the feature is certified (the budget sees to that), the foot `p* = δ(n*) n*` of
+/// the origin lies on the Minkowski difference, so `δ(n') ≥ n'·p* = δ(n*) (n'·n*) > 0`: a
+/// positive overlap of the feature is enough.
+#[inline]
+pub(super) fn reevaluate(
+    a: &ConvexPolyhedron,
+    pa: &Pose,
+    b: &ConvexPolyhedron,
+    pb: &Pose,
+    cache: &mut PlaneCache,
+    incident: u16,
+) -> Option<ContactGeometry> {
+    let feature = cache.feature;
+    let (overlap, normal) = match feature {
+        Feature::FaceA(f) => {
+            let n = pa.r.mul_vec(a.faces[f as usize].normal);
+            face_a_overlap(a, pa, b, pb, f as usize, n)
+        }
+        Feature::FaceB(g) => {
+            let n = pb.r.mul_vec(b.faces[g as usize].normal);
+            face_b_overlap(a, pa, b, pb, g as usize, n)
+        }
+        Feature::Edges(ea, eb) => edge_axis(a, pa, b, pb, ea as usize, eb as usize)?,
+        _ => return None,
+    };
+    let round = ROUND_ABS + ROUND_REL * (a.bounding_radius * pa.s + b.bounding_radius * pb.s);
+    if !(overlap > 2.0 * round) {
+        return None;
+    }
+    let (point, patch) = match feature {
+        Feature::FaceA(f) => {
+            face_contact_point_on(a, pa, f as usize, normal, b, pb, incident as usize)
+        }
+        Feature::FaceB(g) => {
+            face_contact_point_on(b, pb, g as usize, -normal, a, pa, incident as usize)
+        }
+        Feature::Edges(ea, eb) => {
+            // the budget keeps the best face overlap above twice the edge overlap: no blend
+            let e1 = &a.edges[ea as usize];
+            let e2 = &b.edges[eb as usize];
+            let p = segment_midpoint(
+                pa.to_world(a.vertices[e1.a as usize]),
+                pa.to_world(a.vertices[e1.b as usize]),
+                pb.to_world(b.vertices[e2.a as usize]),
+                pb.to_world(b.vertices[e2.b as usize]),
+            );
+            (p, Mat3::ZERO)
+        }
+        _ => return None,
+    };
+    cache.normal = normal;
+    cache.touching = true;
+    let best = Best {
+        overlap,
+        normal,
+        feature,
+        ..Best::new()
+    };
+    Some(on_common_plane(a, pa, &best, point, patch))
+}
+
+/// Running minima of the two budgets: relative motion (m) and one step's rotation (rad).
+struct Budget {
+    /// Relative motion (m) since the evaluation that left the cached normal.
+    moved: f64,
+    /// Rotation of the two bodies in the step to the present evaluation (rad).
+    turn1: f64,
+    /// Smallest budgets worth having; below them the computation stops.
+    floor: f64,
+    turn_floor: f64,
+    round: f64,
+    m: f64,
+    t: f64,
+}
+
+impl Budget {
+    /// A condition `margin > 0` that changes by at most `rate` per metre of relative motion.
+    #[inline]
+    fn take(&mut self, margin: f64, rate: f64) {
+        let b = (margin - self.round) / rate;
+        // NaN (degenerate input) gives no budget
+        self.m = if b < self.m || b >= self.m {
+            self.m.min(b)
+        } else {
+            -1.0
+        };
+    }
+
+    /// A condition on the previous step's normal too: it also changes by `k` per radian of the
+    /// bodies' rotation in each of the two steps involved (the present and the checked one).
+    #[inline]
+    fn take_turn(&mut self, margin: f64, rate: f64, k: f64) {
+        let r = margin - self.round - k * self.turn1;
+        let b = 0.5 * r / rate;
+        let t = 0.5 * r / k;
+        self.m = if b < self.m || b >= self.m {
+            self.m.min(b)
+        } else {
+            -1.0
+        };
+        self.t = if t < self.t || t >= self.t {
+            self.t.min(t)
+        } else {
+            -1.0
+        };
+    }
+
+    /// Whether the budgets are still worth the rest of the computation.
+    #[inline]
+    fn worth(&self) -> bool {
+        self.m - self.moved > self.floor && self.t > self.turn_floor
+    }
+}
+
+/// Sine of the angle between edge `ea` of A and `eb` of B (world).
+fn edge_sin(
+    a: &ConvexPolyhedron,
+    pa: &Pose,
+    b: &ConvexPolyhedron,
+    pb: &Pose,
+    ea: usize,
+    eb: usize,
+) -> f64 {
+    let e1 = &a.edges[ea];
+    let e2 = &b.edges[eb];
+    let d1 =
+        pa.r.mul_vec(a.vertices[e1.b as usize] - a.vertices[e1.a as usize]);
+    let d2 =
+        pb.r.mul_vec(b.vertices[e2.b as usize] - b.vertices[e2.a as usize]);
+    d1.cross(d2).norm() / (d1.norm() * d2.norm())
+}
+
+/// The four triple products of the Minkowski-face test of an edge pair (`edge_pair_overlap`).
+#[inline]
+fn arc_products(
+    a: &ConvexPolyhedron,
+    fa: &mut FaceNormals,
+    b: &ConvexPolyhedron,
+    fb: &mut FaceNormals,
+    ea: usize,
+    eb: usize,
+) -> [f64; 4] {
+    let e1 = &a.edges[ea];
+    let e2 = &b.edges[eb];
+    let an1 = fa.get(e1.face_left as usize);
+    let an2 = fa.get(e1.face_right as usize);
+    let c = -fb.get(e2.face_left as usize);
+    let d = -fb.get(e2.face_right as usize);
+    let bxa = an2.cross(an1);
+    let dxc = d.cross(c);
+    [c.dot(bxa), d.dot(bxa), an1.dot(dxc), an2.dot(dxc)]
+}
+
+/// What a reuse needs: the budgets, measured from the pair's relative motion at the evaluation
+/// that left the cached normal.
+pub(super) struct Grant {
+    /// Relative motion (m) the search would keep the feature for.
+    pub moved: f64,
+    /// Largest rotation of the bodies in one step (rad).
+    pub turn: f64,
+    /// Incident face of a face feature.
+    pub incident: u16,
+}
+
+/// Budgets of a touching pair whose certified local search kept its cached feature
+/// `best.feature`, from the band data `sup` of the cached normal; `None` when they would not
+/// cover [`WORTH`] steps like the present one (`steps`, see [`relative_steps`]). `frame` 1:
+/// A is watched fixed and B moves (a face of A, an edge pair); 0: the reverse (a face of B).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn budget(
+    a: &ConvexPolyhedron,
+    ta: &Topology,
+    pa: &Pose,
+    fa: &mut FaceNormals,
+    b: &ConvexPolyhedron,
+    tb: &Topology,
+    pb: &Pose,
+    fb: &mut FaceNormals,
+    sup: &Supports,
+    best: &Best,
+    reach: f64,
+    d2: f64,
+    frame: u8,
+    steps: [f64; 3],
+) -> Option<Grant> {
+    let (ra, rb) = (a.bounding_radius * pa.s, b.bounding_radius * pb.s);
+    let a_fixed = frame == 1;
+    // the moving body turns (relative to the fixed one) by at most its motion over its radius
+    let rot = SAFETY / if a_fixed { rb } else { ra };
+    let chord = 2.0 * (ra + rb);
+    let mut out = Budget {
+        moved: steps[frame as usize],
+        turn1: steps[2],
+        floor: WORTH * steps[frame as usize],
+        turn_floor: WORTH * steps[2],
+        round: ROUND_ABS + ROUND_REL * (ra + rb),
+        m: f64::INFINITY,
+        t: f64::INFINITY,
+    };
+    let feature = best.feature;
+    // turn of the feature's normal per metre of relative motion (a face of the fixed body does
+    // not turn), and per radian of the bodies' rotation in a step (safety factor included)
+    let (turn, turn_step) = match feature {
+        Feature::Edges(ea, eb) => {
+            let s = edge_sin(a, pa, b, pb, ea as usize, eb as usize);
+            if !(s > 2.0 * MIN_SIN) {
+                return None;
+            }
+            // the edges stay at an angle of at least half this one ...
+            out.take(0.5 * s, rot);
+            // ... and their own Minkowski-face test keeps passing
+            let p = arc_products(a, fa, b, fb, ea as usize, eb as usize);
+            out.take(
+                p[0].abs().min(p[1].abs()).min(p[2].abs()).min(p[3].abs()),
+                2.0 * rot,
+            );
+            (2.0 * rot / s, 4.0 * SAFETY / s)
+        }
+        _ => (0.0, SAFETY),
+    };
+    let rate_f = SAFETY + chord * turn;
+    // the bounding spheres keep overlapping
+    out.take(reach - d2.sqrt(), SAFETY);
+    // the certificate and the contact point of the feature
+    let mut incident = 0;
+    match feature {
+        Feature::Edges(ea, eb) => {
+            let c = EdgeLines::of(a, pa, b, pb, ea as usize, eb as usize);
+            let sin = c.den.max(0.0).sqrt() / (c.aa * c.ee).sqrt();
+            let rate = (2.0 * SAFETY + chord * (2.0 * rot + turn)) / sin;
+            out.take(c.s.min(1.0 - c.s) * c.aa.sqrt(), rate);
+            out.take(c.t.min(1.0 - c.t) * c.ee.sqrt(), rate);
+        }
+        Feature::FaceA(f) => {
+            incident = face_budget(a, pa, f as usize, best.normal, b, pb, rot, &mut out);
+        }
+        Feature::FaceB(g) => {
+            incident = face_budget(b, pb, g as usize, -best.normal, a, pa, rot, &mut out);
+        }
+        _ => return None,
+    }
+    if !out.worth() {
+        return None;
+    }
+    // every vertex stays on its side of the band of the previous step's normal (its support
+    // values turn with the body, the band width with the support overlap)
+    let eps_a = (LOCAL_SEARCH_EPS * ra + sup.d0.max(0.0)) / pa.s;
+    let eps_b = (LOCAL_SEARCH_EPS * rb + sup.d0.max(0.0)) / pb.s;
+    let rate_band = 3.0 * SAFETY + 2.0 * chord * (turn + rot);
+    let k_band = (2.0 * ra.max(rb) + chord) * turn_step;
+    let mut near_a = 0u64;
+    let mut near_b = 0u64;
+    for (k, d) in sup.da[..a.vertices.len()].iter().enumerate() {
+        let w = *d - (sup.max_a - eps_a);
+        near_a |= ((w >= 0.0) as u64) << k;
+        out.take_turn(w.abs() * pa.s, rate_band, k_band);
+    }
+    for (k, d) in sup.db[..b.vertices.len()].iter().enumerate() {
+        let w = (sup.min_b + eps_b) - *d;
+        near_b |= ((w >= 0.0) as u64) << k;
+        out.take_turn(w.abs() * pb.s, rate_band, k_band);
+    }
+    if !out.worth() {
+        return None;
+    }
+    let (far_a, far_b) = (!near_a, !near_b);
+    // every band face keeps its facing sign, and every offered candidate stays above `best`
+    // (δ along a face normal of the fixed body changes by the motion alone)
+    let rate_face = SAFETY + chord * rot;
+    let (rate_face_a, turn_face_a) = if a_fixed {
+        (SAFETY, turn)
+    } else {
+        (rate_face, rot + turn)
+    };
+    let (rate_face_b, turn_face_b) = if a_fixed {
+        (rate_face, rot + turn)
+    } else {
+        (SAFETY, turn)
+    };
+    let mut best_face = f64::INFINITY;
+    for (f, &mask) in ta.face_mask.iter().enumerate() {
+        if mask & far_a != 0 || Feature::FaceA(f as u16) == feature {
+            continue;
+        }
+        let c = a.faces[f].normal.dot(sup.na);
+        out.take_turn(c.abs(), turn_face_a, turn_step);
+        if c > 0.0 {
+            let (d, _) = face_a_overlap(a, pa, b, pb, f, fa.get(f));
+            out.take(d - best.overlap, rate_face_a + rate_f);
+            best_face = best_face.min(d);
+        }
+    }
+    for (g, &mask) in tb.face_mask.iter().enumerate() {
+        if mask & far_b != 0 || Feature::FaceB(g as u16) == feature {
+            continue;
+        }
+        let c = b.faces[g].normal.dot(sup.nb);
+        out.take_turn(c.abs(), turn_face_b, turn_step);
+        if c < 0.0 {
+            let (d, _) = face_b_overlap(a, pa, b, pb, g, fb.get(g));
+            out.take(d - best.overlap, rate_face_b + rate_f);
+            best_face = best_face.min(d);
+        }
+    }
+    if !out.worth() {
+        return None;
+    }
+    for (ea, &ma) in ta.edge_mask.iter().enumerate() {
+        if ma & far_a != 0 {
+            continue;
+        }
+        for (eb, &mb) in tb.edge_mask.iter().enumerate() {
+            if mb & far_b != 0 || Feature::Edges(ea as u16, eb as u16) == feature {
+                continue;
+            }
+            let [cba, dba, adc, bdc] = arc_products(a, fa, b, fb, ea, eb);
+            if cba * dba < 0.0 && adc * bdc < 0.0 && cba * bdc > 0.0 {
+                // offered: its overlap stays above `best`'s
+                let s = edge_sin(a, pa, b, pb, ea, eb);
+                match edge_axis(a, pa, b, pb, ea, eb) {
+                    Some((d, _)) if s > MIN_SIN => {
+                        out.take(d - best.overlap, SAFETY + chord * 2.0 * rot / s + rate_f)
+                    }
+                    _ => return None,
+                }
+            } else {
+                // not offered: one failing condition keeps failing
+                let mut m = 0.0f64;
+                if !(cba * dba < 0.0) {
+                    m = m.max(cba.abs().min(dba.abs()));
+                }
+                if !(adc * bdc < 0.0) {
+                    m = m.max(adc.abs().min(bdc.abs()));
+                }
+                if !(cba * bdc > 0.0) {
+                    m = m.max(cba.abs().min(bdc.abs()));
+                }
+                out.take(m, 2.0 * rot);
+            }
+        }
+    }
+    // an edge contact: no blend with a face patch, the best face overlap stays above twice
+    // the edge overlap
+    if matches!(feature, Feature::Edges(..)) && best_face.is_finite() {
+        out.take(
+            best_face - 2.0 * best.overlap - 1e-9 * best.overlap,
+            rate_face + 2.0 * rate_f,
+        );
+    }
+    if !out.worth() {
+        return None;
+    }
+    Some(Grant {
+        moved: out.m,
+        turn: out.t,
+        incident: incident as u16,
+    })
+}
+
+/// Face feature `rf` of `refp` (the fixed body; outward world normal `n`) against `inc` (the
+/// moving one, turning by `rot` per metre): every vertex of `inc` that can become a support
+/// vertex within the budget projects inside the face (so the certificate keeps passing), and
+/// the incident face keeps winning. Returns the incident face.
+#[allow(clippy::too_many_arguments)]
+fn face_budget(
+    refp: &ConvexPolyhedron,
+    pr: &Pose,
+    rf: usize,
+    n: Vec3,
+    inc: &ConvexPolyhedron,
+    pi: &Pose,
+    rot: f64,
+    out: &mut Budget,
+) -> usize {
+    let len = refp.bounding_radius * pr.s + inc.bounding_radius * pi.s;
+    let tie = CERT_TOL * len;
+    let lp = refp.face_loop(rf);
+    let mut poly = [Vec3::ZERO; MAX_FACE_VERTICES];
+    for (k, &v) in lp.iter().enumerate() {
+        poly[k] = pr.to_world(refp.vertices[v as usize]);
+    }
+    let poly = &poly[..lp.len()];
+    // in-plane axes of the face edges with the extent of the face along each
+    let mut axes = [(Vec3::ZERO, 0.0, 0.0); MAX_FACE_VERTICES];
+    for k in 0..poly.len() {
+        let e = poly[if k + 1 == poly.len() { 0 } else { k + 1 }] - poly[k];
+        let s = e.cross(n).normalized();
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for p in poly {
+            let d = s.dot(*p);
+            lo = lo.min(d);
+            hi = hi.max(d);
+        }
+        axes[k] = (s, lo, hi);
+    }
+    let axes = &axes[..poly.len()];
+    let mut hmin = f64::INFINITY;
+    for v in &inc.vertices {
+        hmin = hmin.min(n.dot(pi.to_world(*v)));
+    }
+    // heights above the support plane: the vertex and the support move, the face stays
+    let rate_h = SAFETY * 2.0;
+    let rate_in = SAFETY;
+    for v in &inc.vertices {
+        let y = pi.to_world(*v);
+        let mut inside = f64::INFINITY;
+        for &(s, lo, hi) in axes {
+            let d = s.dot(y);
+            inside = inside.min(d - lo).min(hi - d);
+        }
+        let h = n.dot(y) - hmin;
+        // the larger of the two budgets of this vertex counts
+        if (h - tie) / rate_h > inside / rate_in {
+            out.take(h - tie, rate_h);
+        } else {
+            out.take(inside, rate_in);
+        }
+    }
+    // incident face: the most anti-parallel one, by a margin
+    let nl = pi.r.tr_mul_vec(n);
+    let (mut g1, mut d1, mut d2) = (0, f64::INFINITY, f64::INFINITY);
+    for (g, face) in inc.faces.iter().enumerate() {
+        let d = face.normal.dot(nl);
+        if d < d1 {
+            d2 = d1;
+            d1 = d;
+            g1 = g;
+        } else if d < d2 {
+            d2 = d;
+        }
+    }
+    out.take(d2 - d1, 2.0 * rot);
+    g1
+}
