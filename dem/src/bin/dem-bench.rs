@@ -2,7 +2,7 @@
 //! 2650 kg/m³, k_n = 2 MN/m, Δt = 1e-5 s), 1 and 2 threads, with a LAMMPS-style stage
 //! breakdown, and the same sphere packing run in LAMMPS (gran/hooke/history) when `lmp` exists.
 //!
-//! Usage: `dem-bench [--steps N] [--count N] [--only spheres|polyhedra] [--no-lammps]`.
+//! Usage: `dem-bench [--steps N] [--count N] [--only spheres|polyhedra] [--no-lammps] [--at-rest]`.
 //! Settled packings are cached under `$CARGO_TARGET_DIR/dem-bench-cache` (or `target/`).
 
 use dem::{
@@ -30,6 +30,10 @@ struct Args {
     /// Skip the LAMMPS run.
     #[arg(long = "no-lammps", action = clap::ArgAction::SetFalse)]
     lammps: bool,
+    /// Time the packings at rest: the cached deposition continued until the kinetic energy is
+    /// below 1e-6 J per particle (or the wall-clock cap), cached as `*-rest.poses`.
+    #[arg(long = "at-rest")]
+    at_rest: bool,
 }
 
 /// Seconds of wall clock allowed for settling one packing (`DEM_BENCH_SETTLE_S`, default 900).
@@ -75,27 +79,35 @@ fn build(kind: ParticleKind, count: usize, dt: f64) -> World {
     w
 }
 
-fn settled(name: &str, kind: ParticleKind, count: usize) -> World {
-    let path = cache_dir().join(format!("{name}-{count}.poses"));
-    let mut w = build(kind, count, 1e-5);
+fn settled(name: &str, kind: ParticleKind, count: usize, rest: bool) -> World {
+    let suffix = if rest { "-rest" } else { "" };
+    let path = cache_dir().join(format!("{name}-{count}{suffix}.poses"));
     if let Ok(bytes) = std::fs::read(&path) {
         if let Ok(poses) = postcard::from_bytes::<Vec<(Vec3, Quat, Vec3, Vec3)>>(&bytes) {
+            let mut w = build(kind, count, 1e-5);
             if poses.len() == w.body_count() {
                 for (b, (x, q, v, om)) in poses.into_iter().enumerate() {
                     w.set_pose(b, x, q).expect("pose");
                     w.set_velocity(b, v, om).expect("velocity");
                 }
                 w.initialize().expect("initialize");
-                println!("{name}: settled packing read from {}", path.display());
+                println!("{name}: packing read from {}", path.display());
                 return w;
             }
         }
     }
+    // at rest: the deposition of the first packing continued; else poured afresh
+    let (mut w, until) = if rest {
+        (settled(name, kind, count, false), f64::INFINITY)
+    } else {
+        (build(kind, count, 1e-5), 1.5)
+    };
     println!(
         "{name}: settling {count} particles (cached afterwards in {})",
         path.display()
     );
     let t0 = Instant::now();
+    let start = w.time();
     // deposition: larger step (within the stable limit), local damping
     let (crit, _) = w.critical_time_step();
     // deposition only: 0.8 of the (conservative) critical step, local damping on contacts
@@ -123,7 +135,10 @@ fn settled(name: &str, kind: ParticleKind, count: usize) -> World {
             t0.elapsed().as_secs_f64()
         );
         // wall-clock cap on a loaded 2-core machine; the table reports the state reached
-        if report.settled || w.time() > 1.5 || t0.elapsed().as_secs_f64() > settle_wall_limit() {
+        if report.settled
+            || w.time() - start > until
+            || t0.elapsed().as_secs_f64() > settle_wall_limit()
+        {
             break;
         }
     }
@@ -132,8 +147,8 @@ fn settled(name: &str, kind: ParticleKind, count: usize) -> World {
     println!(
         "{name}: settled={} after {:.3} s simulated ({} steps at {:.1e} s) in {:.1} s wall; KE {:.3e} J",
         report.settled,
-        w.time(),
-        (w.time() / dt_settle).round(),
+        w.time() - start,
+        ((w.time() - start) / dt_settle).round(),
         dt_settle,
         t0.elapsed().as_secs_f64(),
         report.kinetic_energy
@@ -160,6 +175,8 @@ struct Measure {
     cpu_share: f64,
     profile: dem::Profile,
     wall: f64,
+    /// Share of the evaluated polyhedron pairs that reused their common plane.
+    reused: f64,
 }
 
 /// CPU seconds used by this process so far (user + system, from /proc/self/stat; Linux).
@@ -178,20 +195,30 @@ fn process_cpu_seconds() -> f64 {
     (ticks(11) + ticks(12)) / 100.0
 }
 
-fn measure(name: &str, kind: ParticleKind, count: usize, threads: usize, steps: u64) -> Measure {
+fn measure(
+    name: &str,
+    kind: ParticleKind,
+    count: usize,
+    rest: bool,
+    threads: usize,
+    steps: u64,
+) -> Measure {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .expect("pool");
     pool.install(|| {
-        let mut w = settled(name, kind, count);
+        let mut w = settled(name, kind, count, rest);
         w.run(100).expect("warm-up");
         w.reset_profile();
+        let r0 = w.plane_reuse_counts();
         let c0 = process_cpu_seconds();
         let t0 = Instant::now();
         w.run(steps).expect("run");
         let wall = t0.elapsed().as_secs_f64();
         let cpu = process_cpu_seconds() - c0;
+        let r1 = w.plane_reuse_counts();
+        let (reused, searched) = (r1[0] - r0[0], r1[1] - r0[1]);
         let n = w.body_count() as f64;
         Measure {
             threads,
@@ -200,17 +227,24 @@ fn measure(name: &str, kind: ParticleKind, count: usize, threads: usize, steps: 
             cpu_share: cpu / (wall * threads as f64),
             profile: *w.profile(),
             wall,
+            reused: reused as f64 / (reused + searched).max(1) as f64,
         }
     })
 }
 
-fn profile_split(name: &str, kind: ParticleKind, count: usize, steps: u64) -> dem::Profile {
+fn profile_split(
+    name: &str,
+    kind: ParticleKind,
+    count: usize,
+    rest: bool,
+    steps: u64,
+) -> dem::Profile {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
         .expect("pool");
     pool.install(|| {
-        let mut w = settled(name, kind, count);
+        let mut w = settled(name, kind, count, rest);
         w.set_profiling(true);
         w.run(50).expect("warm-up");
         w.reset_profile();
@@ -219,8 +253,8 @@ fn profile_split(name: &str, kind: ParticleKind, count: usize, steps: u64) -> de
     })
 }
 
-fn contact_stats(name: &str, kind: ParticleKind, count: usize) -> (f64, f64, f64) {
-    let w = settled(name, kind, count);
+fn contact_stats(name: &str, kind: ParticleKind, count: usize, rest: bool) -> (f64, f64, f64) {
+    let w = settled(name, kind, count, rest);
     let (pairs, touching, _wall_pairs, wall_touching) = w.contact_counts();
     let n = w.body_count() as f64;
     let top = (0..w.body_count())
@@ -234,8 +268,8 @@ fn contact_stats(name: &str, kind: ParticleKind, count: usize) -> (f64, f64, f64
 }
 
 /// Writes the settled sphere packing as a LAMMPS data file and input; returns the input path.
-fn write_lammps(count: usize, steps: u64) -> Option<PathBuf> {
-    let w = settled("spheres", ParticleKind::Sphere, count);
+fn write_lammps(count: usize, rest: bool, steps: u64) -> Option<PathBuf> {
+    let w = settled("spheres", ParticleKind::Sphere, count, rest);
     let dir = cache_dir().join("lammps");
     std::fs::create_dir_all(&dir).ok()?;
     let b = box_for(ParticleKind::Sphere);
@@ -386,7 +420,7 @@ fn main() {
     }
     let mut table = Vec::new();
     for &(name, kind) in &cases {
-        let (cpp, ppp, top) = contact_stats(name, kind, args.count);
+        let (cpp, ppp, top) = contact_stats(name, kind, args.count, args.at_rest);
         println!(
             "{name}: {:.2} contacts per particle, {:.2} listed pairs per particle, packing height {:.3} m",
             cpp, ppp, top
@@ -396,21 +430,22 @@ fn main() {
         } else {
             args.steps
         };
-        let split = profile_split(name, kind, args.count, steps.min(500));
+        let split = profile_split(name, kind, args.count, args.at_rest, steps.min(500));
         println!(
             "  stage breakdown, 1 thread, split timing ({} steps):",
             split.steps
         );
         print_profile(&split, true);
         for threads in [1, 2] {
-            let m = measure(name, kind, args.count, threads, steps);
+            let m = measure(name, kind, args.count, args.at_rest, threads, steps);
             println!(
-                "  {threads} thread(s): {:.3} M particle-steps/s/core wall, {:.3} M per CPU-second ({} steps in {:.2} s, got {:.0} % of {threads} core(s))",
+                "  {threads} thread(s): {:.3} M particle-steps/s/core wall, {:.3} M per CPU-second ({} steps in {:.2} s, got {:.0} % of {threads} core(s)); {:.1} % of the evaluated polyhedron pairs reused their plane",
                 m.rate_per_core / 1e6,
                 m.rate_per_cpu_second / 1e6,
                 steps,
                 m.wall,
-                100.0 * m.cpu_share
+                100.0 * m.cpu_share,
+                100.0 * m.reused
             );
             print_profile(&m.profile, false);
             table.push((
@@ -426,7 +461,7 @@ fn main() {
     let mut lammps_rows = Vec::new();
     if args.lammps && cases.iter().any(|c| c.0 == "spheres") {
         if lammps_available() {
-            if let Some(input) = write_lammps(args.count, args.steps) {
+            if let Some(input) = write_lammps(args.count, args.at_rest, args.steps) {
                 for procs in [1, 2] {
                     match run_lammps(&input, procs) {
                         Some((t, cpu)) => {
