@@ -2,7 +2,7 @@
 //! final state (to check that a refactor is bit-identical). Not part of the test suite.
 //! Usage: `quickbench spheres|polyhedra STEPS [THREADS]` (needs the dem-bench cache);
 //! `QB_PROFILE=1` turns on the split stage timing; `QB_NO_REUSE=1` turns the common-plane
-//! reuse off (the hash must not change).
+//! reuse off (the hash must not change); `QB_REST=1` times the packing at rest instead.
 use dem::*;
 use std::hash::{Hash, Hasher};
 fn cpu() -> f64 {
@@ -48,7 +48,10 @@ fn main() {
         };
         pour_into_box(&mut w, &spec).unwrap();
         let dir = std::env::var("CARGO_TARGET_DIR").unwrap_or("target".into());
-        let bytes = std::fs::read(format!("{dir}/dem-bench-cache/{name}-10080.poses")).unwrap();
+        // QB_REST=1: the packing at rest (`dem-bench --at-rest` writes it)
+        let rest = if std::env::var("QB_REST").is_ok() { "-rest" } else { "" };
+        let bytes =
+            std::fs::read(format!("{dir}/dem-bench-cache/{name}-10080{rest}.poses")).unwrap();
         let poses: Vec<(Vec3, Quat, Vec3, Vec3)> = postcard::from_bytes(&bytes).unwrap();
         for (b, (x, q, v, om)) in poses.into_iter().enumerate() {
             w.set_pose(b, x, q).unwrap();
