@@ -50,8 +50,11 @@ fn main() {
         let dir = std::env::var("CARGO_TARGET_DIR").unwrap_or("target".into());
         // QB_REST=1: the packing at rest (`dem-bench --at-rest` writes it)
         let rest = if std::env::var("QB_REST").is_ok() { "-rest" } else { "" };
-        let bytes =
-            std::fs::read(format!("{dir}/dem-bench-cache/{name}-10080{rest}.poses")).unwrap();
+        let path = format!("{dir}/dem-bench-cache/{name}-10080{rest}.poses");
+        let bytes = std::fs::read(&path).unwrap_or_else(|e| {
+            eprintln!("quickbench: cannot read {path} ({e}); run dem-bench (with --at-rest for QB_REST=1) first");
+            std::process::exit(2)
+        });
         let poses: Vec<(Vec3, Quat, Vec3, Vec3)> = postcard::from_bytes(&bytes).unwrap();
         for (b, (x, q, v, om)) in poses.into_iter().enumerate() {
             w.set_pose(b, x, q).unwrap();

@@ -939,6 +939,12 @@ impl EdgeLines {
             den,
         }
     }
+
+    /// Sine of the angle between the two edges.
+    #[inline]
+    fn sin(&self) -> f64 {
+        self.den.max(0.0).sqrt() / (self.aa * self.ee).sqrt()
+    }
 }
 
 /// See `is_local_minimum`: face `rf` of `refp` with outward world normal `n` against the

@@ -221,24 +221,6 @@ impl Budget {
     }
 }
 
-/// Sine of the angle between edge `ea` of A and `eb` of B (world).
-fn edge_sin(
-    a: &ConvexPolyhedron,
-    pa: &Pose,
-    b: &ConvexPolyhedron,
-    pb: &Pose,
-    ea: usize,
-    eb: usize,
-) -> f64 {
-    let e1 = &a.edges[ea];
-    let e2 = &b.edges[eb];
-    let d1 =
-        pa.r.mul_vec(a.vertices[e1.b as usize] - a.vertices[e1.a as usize]);
-    let d2 =
-        pb.r.mul_vec(b.vertices[e2.b as usize] - b.vertices[e2.a as usize]);
-    d1.cross(d2).norm() / (d1.norm() * d2.norm())
-}
-
 /// The four triple products of the Minkowski-face test of an edge pair (`edge_pair_overlap`).
 #[inline]
 fn arc_products(
@@ -309,9 +291,13 @@ pub(super) fn budget(
     let feature = best.feature;
     // turn of the feature's normal per metre of relative motion (a face of the fixed body does
     // not turn), and per radian of the bodies' rotation in a step (safety factor included)
-    let (turn, turn_step) = match feature {
-        Feature::Edges(ea, eb) => {
-            let s = edge_sin(a, pa, b, pb, ea as usize, eb as usize);
+    let lines = match feature {
+        Feature::Edges(ea, eb) => Some(EdgeLines::of(a, pa, b, pb, ea as usize, eb as usize)),
+        _ => None,
+    };
+    let (turn, turn_step) = match (feature, &lines) {
+        (Feature::Edges(ea, eb), Some(c)) => {
+            let s = c.sin();
             if !(s > 2.0 * MIN_SIN) {
                 return None;
             }
@@ -332,18 +318,16 @@ pub(super) fn budget(
     out.take(reach - d2.sqrt(), SAFETY);
     // the certificate and the contact point of the feature
     let mut incident = 0;
-    match feature {
-        Feature::Edges(ea, eb) => {
-            let c = EdgeLines::of(a, pa, b, pb, ea as usize, eb as usize);
-            let sin = c.den.max(0.0).sqrt() / (c.aa * c.ee).sqrt();
-            let rate = (2.0 * SAFETY + chord * (2.0 * rot + turn)) / sin;
+    match (feature, &lines) {
+        (Feature::Edges(..), Some(c)) => {
+            let rate = (2.0 * SAFETY + chord * (2.0 * rot + turn)) / c.sin();
             out.take(c.s.min(1.0 - c.s) * c.aa.sqrt(), rate);
             out.take(c.t.min(1.0 - c.t) * c.ee.sqrt(), rate);
         }
-        Feature::FaceA(f) => {
+        (Feature::FaceA(f), _) => {
             incident = face_budget(a, pa, f as usize, best.normal, b, pb, rot, &mut out);
         }
-        Feature::FaceB(g) => {
+        (Feature::FaceB(g), _) => {
             incident = face_budget(b, pb, g as usize, -best.normal, a, pa, rot, &mut out);
         }
         _ => return None,
@@ -425,7 +409,7 @@ pub(super) fn budget(
             let [cba, dba, adc, bdc] = arc_products(a, fa, b, fb, ea, eb);
             if cba * dba < 0.0 && adc * bdc < 0.0 && cba * bdc > 0.0 {
                 // offered: its overlap stays above `best`'s
-                let s = edge_sin(a, pa, b, pb, ea, eb);
+                let s = EdgeLines::of(a, pa, b, pb, ea, eb).sin();
                 match edge_axis(a, pa, b, pb, ea, eb) {
                     Some((d, _)) if s > MIN_SIN => {
                         out.take(d - best.overlap, SAFETY + chord * 2.0 * rot / s + rate_f)
