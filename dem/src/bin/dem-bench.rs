@@ -36,12 +36,21 @@ struct Args {
     at_rest: bool,
 }
 
-/// Seconds of wall clock allowed for settling one packing (`DEM_BENCH_SETTLE_S`, default 900).
-fn settle_wall_limit() -> f64 {
+/// Optional wall-clock cap on settling one packing (`DEM_BENCH_SETTLE_S`, seconds). Unset, the
+/// deposition runs its fixed simulated time, so the packing is the same on every machine.
+fn settle_wall_limit() -> Option<f64> {
     std::env::var("DEM_BENCH_SETTLE_S")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(900.0)
+}
+
+/// Deposition chunks of 0.05 s simulated: spheres 1.5 s, polyhedra 1.3 s (the packings of the
+/// documented figures), counted so that the stop does not depend on rounding of the time.
+fn deposition_chunks(kind: ParticleKind) -> u32 {
+    match kind {
+        ParticleKind::Sphere => 30,
+        ParticleKind::Polyhedron { .. } => 26,
+    }
 }
 
 fn cache_dir() -> PathBuf {
@@ -97,10 +106,10 @@ fn settled(name: &str, kind: ParticleKind, count: usize, rest: bool) -> World {
         }
     }
     // at rest: the deposition of the first packing continued; else poured afresh
-    let (mut w, until) = if rest {
-        (settled(name, kind, count, false), f64::INFINITY)
+    let (mut w, chunks) = if rest {
+        (settled(name, kind, count, false), u32::MAX)
     } else {
-        (build(kind, count, 1e-5), 1.5)
+        (build(kind, count, 1e-5), deposition_chunks(kind))
     };
     println!(
         "{name}: settling {count} particles (cached afterwards in {})",
@@ -115,6 +124,8 @@ fn settled(name: &str, kind: ParticleKind, count: usize, rest: bool) -> World {
     let dt_settle = (0.8 * crit).min(4e-5);
     w.set_time_step(dt_settle).expect("settle step");
     let mut report;
+    let mut done = 0u32;
+    let mut capped;
     loop {
         report = settle(
             &mut w,
@@ -134,13 +145,15 @@ fn settled(name: &str, kind: ParticleKind, count: usize, rest: bool) -> World {
             (2 * touching + wall_touching) as f64 / w.body_count() as f64,
             t0.elapsed().as_secs_f64()
         );
-        // wall-clock cap on a loaded 2-core machine; the table reports the state reached
-        if report.settled
-            || w.time() - start > until
-            || t0.elapsed().as_secs_f64() > settle_wall_limit()
-        {
+        done += 1;
+        // an explicit wall-clock cap makes the packing depend on the machine: said so below
+        capped = settle_wall_limit().is_some_and(|cap| t0.elapsed().as_secs_f64() > cap);
+        if report.settled || done >= chunks || capped {
             break;
         }
+    }
+    if capped {
+        println!("{name}: stopped by DEM_BENCH_SETTLE_S: this packing depends on the machine");
     }
     w.set_time_step_safety(0.5).expect("safety");
     w.set_time_step(1e-5).expect("benchmark step");
