@@ -10,6 +10,7 @@ fn fmpy_validates_and_reproduces_analytic_answers() {
     system_tests::fmu_path("pad");
     system_tests::fmu_path("lumped");
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tools/fmpy_check.py");
+    system_tests::require_fmpy();
     let out = Command::new("python3")
         .arg(&script)
         .arg(&dir)

@@ -179,3 +179,23 @@ impl Drop for Instance<'_> {
         unsafe { (self.f().fmi2FreeInstance)(self.c) };
     }
 }
+
+/// Panics with what to do when python3 cannot import fmpy (and numpy, which it brings): the
+/// fmpy cross-checks need `python3 -m pip install fmpy==0.3.32`, which `.ci/run` does.
+pub fn require_fmpy() {
+    let ok = std::process::Command::new("python3")
+        .args(["-c", "import fmpy, numpy"])
+        .output();
+    match ok {
+        Ok(out) if out.status.success() => {}
+        Ok(out) => panic!(
+            "python3 cannot import fmpy: {}\nInstall it with `python3 -m pip install fmpy==0.3.32` \
+             (what .ci/run does), then rerun `cargo xtask test`.",
+            String::from_utf8_lossy(&out.stderr).trim()
+        ),
+        Err(e) => panic!(
+            "python3 is not on PATH ({e}): the fmpy cross-checks need Python 3 with \
+             `python3 -m pip install fmpy==0.3.32` (what .ci/run does)."
+        ),
+    }
+}

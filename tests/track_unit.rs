@@ -22,6 +22,7 @@ fn fmpy_run_of_the_track_fmu_equals_the_standalone_rust_run() {
     }
     let fmu = system_tests::fmu_path("track");
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tools/fmpy_track.py");
+    system_tests::require_fmpy();
     let out = Command::new("python3")
         .arg(script)
         .arg(&fmu)

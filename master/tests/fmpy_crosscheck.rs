@@ -7,19 +7,23 @@ mod common;
 use master::run::RunOptions;
 use std::process::Command;
 
-fn fmpy_available() -> bool {
-    Command::new("python3")
-        .args(["-c", "import fmpy"])
+/// Panics with what to do when python3 cannot import fmpy (a missing checker is a failure,
+/// not a skip: `.ci/run` installs it).
+fn require_fmpy() {
+    let ok = Command::new("python3")
+        .args(["-c", "import fmpy, numpy"])
         .status()
-        .is_ok_and(|s| s.success())
+        .is_ok_and(|s| s.success());
+    assert!(
+        ok,
+        "python3 cannot import fmpy: install it with `python3 -m pip install fmpy==0.3.32` \
+         (what .ci/run does), then rerun `cargo xtask test`"
+    );
 }
 
 #[test]
 fn rust_and_fmpy_masters_agree_within_the_coupling_tolerance() {
-    if !fmpy_available() {
-        eprintln!("SKIPPED: python3 with fmpy is not available (pip install fmpy==0.3.32)");
-        return;
-    }
+    require_fmpy();
     for (name, hold) in [("fmpy-foh", "first"), ("fmpy-zoh", "zero")] {
         let c = format!(
             "scheme = \"jacobi\"\niterative = true\nhold = \"{hold}\"\nmax_iterations = 100\nacceleration = {{ method = \"constant\", omega = 0.35 }}\n[[coupling.tolerance]]\nvariable = \"*\"\nabsolute = 100.0\n"
