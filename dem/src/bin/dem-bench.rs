@@ -2,7 +2,8 @@
 //! 2650 kg/m³, k_n = 2 MN/m, Δt = 1e-5 s), 1 and 2 threads, with a LAMMPS-style stage
 //! breakdown, and the same sphere packing run in LAMMPS (gran/hooke/history) when `lmp` exists.
 //!
-//! Usage: `dem-bench [--steps N] [--count N] [--only spheres|polyhedra] [--no-lammps] [--at-rest]`.
+//! Usage: `dem-bench [--steps N] [--count N] [--only spheres|polyhedra] [--no-lammps] [--at-rest]
+//! [--rounds R]`: R interleaved rounds (default 3), medians and ranges in the table.
 //! Settled packings are cached under `$CARGO_TARGET_DIR/dem-bench-cache` (or `target/`).
 
 use dem::{
@@ -31,9 +32,14 @@ struct Args {
     #[arg(long = "no-lammps", action = clap::ArgAction::SetFalse)]
     lammps: bool,
     /// Time the packings at rest: the cached deposition continued until the kinetic energy is
-    /// below 1e-6 J per particle (or the wall-clock cap), cached as `*-rest.poses`.
+    /// below 1e-6 J per particle (at most 200 chunks of 0.05 s), cached as `*-rest.poses`.
     #[arg(long = "at-rest")]
     at_rest: bool,
+    /// Rounds of timings (ours at 1 and 2 threads, then LAMMPS at 1 and 2 ranks, interleaved);
+    /// the table gives medians and the range, the ratio per round (on a shared machine a
+    /// single run scatters by ±20 %).
+    #[arg(long, default_value_t = 3)]
+    rounds: usize,
 }
 
 /// Optional wall-clock cap on settling one packing (`DEM_BENCH_SETTLE_S`, seconds). Unset, the
@@ -44,8 +50,13 @@ fn settle_wall_limit() -> Option<f64> {
         .and_then(|s| s.parse().ok())
 }
 
-/// Deposition chunks of 0.05 s simulated: spheres 1.5 s, polyhedra 1.3 s (the packings of the
-/// documented figures), counted so that the stop does not depend on rounding of the time.
+/// Most chunks of the continued deposition at rest (≈ 10 s simulated; the 10k packings reach
+/// 1e-6 J per particle after 32 (polyhedra) and 51 (spheres)), so that it always ends.
+const REST_CHUNKS: u32 = 200;
+
+/// Deposition chunks (0.05 s each, rounded up to whole steps: 0.052 s for spheres, 0.054 s for
+/// polyhedra), so spheres deposit for 1.56 s and polyhedra for 1.40 s; counted, so that the
+/// stop does not depend on the rounding of the time.
 fn deposition_chunks(kind: ParticleKind) -> u32 {
     match kind {
         ParticleKind::Sphere => 30,
@@ -107,7 +118,7 @@ fn settled(name: &str, kind: ParticleKind, count: usize, rest: bool) -> World {
     }
     // at rest: the deposition of the first packing continued; else poured afresh
     let (mut w, chunks) = if rest {
-        (settled(name, kind, count, false), u32::MAX)
+        (settled(name, kind, count, false), REST_CHUNKS)
     } else {
         (build(kind, count, 1e-5), deposition_chunks(kind))
     };
@@ -181,8 +192,61 @@ fn settled(name: &str, kind: ParticleKind, count: usize, rest: bool) -> World {
     w
 }
 
+/// Steps timed for a case: the polyhedra run a quarter of the spheres' steps.
+fn steps_of(name: &str, steps: u64) -> u64 {
+    if name == "polyhedra" {
+        steps / 4
+    } else {
+        steps
+    }
+}
+
+/// Median and range of a set of figures.
+struct Spread {
+    median: f64,
+    min: f64,
+    max: f64,
+    n: usize,
+}
+
+impl Spread {
+    fn show(&self, digits: usize) -> String {
+        if self.n > 1 {
+            format!(
+                "{:.d$} [{:.d$}–{:.d$}]",
+                self.median,
+                self.min,
+                self.max,
+                d = digits
+            )
+        } else {
+            format!("{:.d$}", self.median, d = digits)
+        }
+    }
+}
+
+fn spread(xs: impl Iterator<Item = f64>) -> Spread {
+    let mut v: Vec<f64> = xs.collect();
+    v.sort_by(f64::total_cmp);
+    Spread {
+        median: median(v.iter().copied()),
+        min: v.first().copied().unwrap_or(f64::NAN),
+        max: v.last().copied().unwrap_or(f64::NAN),
+        n: v.len(),
+    }
+}
+
+fn median(xs: impl Iterator<Item = f64>) -> f64 {
+    let mut v: Vec<f64> = xs.collect();
+    v.sort_by(f64::total_cmp);
+    match v.len() {
+        0 => f64::NAN,
+        n if n % 2 == 1 => v[n / 2],
+        n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
+    }
+}
+
 struct Measure {
-    threads: usize,
     rate_per_core: f64,
     rate_per_cpu_second: f64,
     cpu_share: f64,
@@ -234,7 +298,6 @@ fn measure(
         let (reused, searched) = (r1[0] - r0[0], r1[1] - r0[1]);
         let n = w.body_count() as f64;
         Measure {
-            threads,
             rate_per_core: n * steps as f64 / wall / threads as f64,
             rate_per_cpu_second: n * steps as f64 / cpu,
             cpu_share: cpu / (wall * threads as f64),
@@ -431,97 +494,121 @@ fn main() {
     if let Some(o) = &args.only {
         cases.retain(|c| c.0 == o);
     }
-    let mut table = Vec::new();
+    // per case: contact statistics and the split stage breakdown, once
+    let mut stats = Vec::new();
     for &(name, kind) in &cases {
         let (cpp, ppp, top) = contact_stats(name, kind, args.count, args.at_rest);
         println!(
             "{name}: {:.2} contacts per particle, {:.2} listed pairs per particle, packing height {:.3} m",
             cpp, ppp, top
         );
-        let steps = if name == "polyhedra" {
-            args.steps / 4
-        } else {
-            args.steps
-        };
-        let split = profile_split(name, kind, args.count, args.at_rest, steps.min(500));
+        let split = profile_split(
+            name,
+            kind,
+            args.count,
+            args.at_rest,
+            steps_of(name, args.steps).min(500),
+        );
         println!(
             "  stage breakdown, 1 thread, split timing ({} steps):",
             split.steps
         );
         print_profile(&split, true);
-        for threads in [1, 2] {
-            let m = measure(name, kind, args.count, args.at_rest, threads, steps);
-            println!(
-                "  {threads} thread(s): {:.3} M particle-steps/s/core wall, {:.3} M per CPU-second ({} steps in {:.2} s, got {:.0} % of {threads} core(s)); {:.1} % of the evaluated polyhedron pairs reused their plane",
-                m.rate_per_core / 1e6,
-                m.rate_per_cpu_second / 1e6,
-                steps,
-                m.wall,
-                100.0 * m.cpu_share,
-                100.0 * m.reused
-            );
-            print_profile(&m.profile, false);
-            table.push((
-                name,
-                m.threads,
-                m.rate_per_core,
-                m.rate_per_cpu_second,
-                m.cpu_share,
-                cpp,
-            ));
-        }
+        stats.push(cpp);
     }
-    let mut lammps_rows = Vec::new();
-    if args.lammps && cases.iter().any(|c| c.0 == "spheres") {
+    let lammps_input = if args.lammps && cases.iter().any(|c| c.0 == "spheres") {
         if lammps_available() {
-            if let Some(input) = write_lammps(args.count, args.at_rest, args.steps) {
-                for procs in [1, 2] {
-                    match run_lammps(&input, procs) {
-                        Some((t, cpu)) => {
-                            let rate = args.count as f64 * args.steps as f64 / t / procs as f64;
-                            println!(
-                                "LAMMPS np {procs}: loop time {t:.3} s for {} steps, {:.1} % CPU use",
-                                args.steps,
-                                100.0 * cpu
-                            );
-                            lammps_rows.push((procs, rate, rate / cpu, cpu));
-                        }
-                        None => println!("LAMMPS np {procs}: no loop time parsed"),
-                    }
-                }
-            }
+            write_lammps(args.count, args.at_rest, args.steps)
         } else {
             println!("LAMMPS not found");
+            None
+        }
+    } else {
+        None
+    };
+    // rounds: ours at 1 and 2 threads for every case, then LAMMPS at 1 and 2 ranks
+    let rounds = args.rounds.max(1);
+    // [case][threads - 1] -> (per-core wall rate, per-CPU-s rate, CPU share) per round
+    let mut ours = vec![[Vec::new(), Vec::new()]; cases.len()];
+    // [ranks - 1] -> (per-core wall rate, per-CPU-s rate) per round (None: no loop time)
+    let mut peer: [Vec<Option<(f64, f64)>>; 2] = [Vec::new(), Vec::new()];
+    for round in 1..=rounds {
+        println!("round {round} of {rounds}");
+        for (c, &(name, kind)) in cases.iter().enumerate() {
+            let steps = steps_of(name, args.steps);
+            for threads in [1, 2] {
+                let m = measure(name, kind, args.count, args.at_rest, threads, steps);
+                println!(
+                    "  {name}, {threads} thread(s): {:.3} M particle-steps/s/core wall, {:.3} M per CPU-second ({} steps in {:.2} s, got {:.0} % of {threads} core(s)); {:.1} % of the evaluated polyhedron pairs reused their plane",
+                    m.rate_per_core / 1e6,
+                    m.rate_per_cpu_second / 1e6,
+                    steps,
+                    m.wall,
+                    100.0 * m.cpu_share,
+                    100.0 * m.reused
+                );
+                if round == 1 {
+                    print_profile(&m.profile, false);
+                }
+                ours[c][threads - 1].push((m.rate_per_core, m.rate_per_cpu_second, m.cpu_share));
+            }
+        }
+        if let Some(input) = &lammps_input {
+            for procs in [1, 2] {
+                let r = run_lammps(input, procs).map(|(t, cpu)| {
+                    let rate = args.count as f64 * args.steps as f64 / t / procs as f64;
+                    println!(
+                        "  LAMMPS np {procs}: loop time {t:.3} s for {} steps, {:.1} % CPU use",
+                        args.steps,
+                        100.0 * cpu
+                    );
+                    (rate, rate / cpu)
+                });
+                if r.is_none() {
+                    println!("  LAMMPS np {procs}: no loop time parsed");
+                }
+                peer[procs - 1].push(r);
+            }
         }
     }
     println!(
-        "\nparticle-steps per second per core: wall clock, and per CPU-second actually received"
+        "\nparticle-steps per second per core, median of {rounds} round(s) [min–max]: wall clock, and per CPU-second actually received"
     );
-    println!("| case | threads | ours wall (M/s/core) | ours per CPU-s (M) | CPU share | contacts/particle | LAMMPS wall (M/s/core) | LAMMPS per CPU-s (M) | ratio per CPU-s |");
+    println!("| case | threads | ours wall (M/s/core) | ours per CPU-s (M) | CPU share | contacts/particle | LAMMPS wall (M/s/core) | LAMMPS per CPU-s (M) | ratio per CPU-s (per round) |");
     println!("|---|---|---|---|---|---|---|---|---|");
-    for (name, threads, rate, rate_cpu, share, cpp) in &table {
-        let peer = if *name == "spheres" {
-            lammps_rows.iter().find(|r| r.0 == *threads)
-        } else {
-            None
-        };
-        match peer {
-            Some(p) => println!(
-                "| {name} | {threads} | {:.3} | {:.3} | {:.0} % | {cpp:.2} | {:.3} | {:.3} | {:.2} |",
-                rate / 1e6,
-                rate_cpu / 1e6,
-                100.0 * share,
-                p.1 / 1e6,
-                p.2 / 1e6,
-                rate_cpu / p.2
-            ),
-            None => println!(
-                "| {name} | {threads} | {:.3} | {:.3} | {:.0} % | {cpp:.2} | {} | – | – |",
-                rate / 1e6,
-                rate_cpu / 1e6,
-                100.0 * share,
-                if *name == "spheres" { "n/a" } else { "(no peer)" }
-            ),
+    for (c, &(name, _)) in cases.iter().enumerate() {
+        for threads in [1, 2] {
+            let runs = &ours[c][threads - 1];
+            let wall = spread(runs.iter().map(|r| r.0 / 1e6));
+            let cpu = spread(runs.iter().map(|r| r.1 / 1e6));
+            let share = median(runs.iter().map(|r| r.2));
+            let cpp = stats[c];
+            let p = &peer[threads - 1];
+            if name == "spheres" && !p.is_empty() && p.iter().all(Option::is_some) {
+                let p: Vec<(f64, f64)> = p.iter().flatten().copied().collect();
+                let ratio = spread(runs.iter().zip(&p).map(|(o, l)| o.1 / l.1));
+                println!(
+                    "| {name} | {threads} | {} | {} | {:.0} % | {cpp:.2} | {} | {} | {} |",
+                    wall.show(3),
+                    cpu.show(3),
+                    100.0 * share,
+                    spread(p.iter().map(|l| l.0 / 1e6)).show(3),
+                    spread(p.iter().map(|l| l.1 / 1e6)).show(3),
+                    ratio.show(2)
+                );
+            } else {
+                println!(
+                    "| {name} | {threads} | {} | {} | {:.0} % | {cpp:.2} | {} | – | – |",
+                    wall.show(3),
+                    cpu.show(3),
+                    100.0 * share,
+                    if name == "spheres" {
+                        "n/a"
+                    } else {
+                        "(no peer)"
+                    }
+                );
+            }
         }
     }
     println!(
