@@ -50,6 +50,11 @@ enum Task {
         #[arg(long, default_value = "target/ballast/medium")]
         out_dir: PathBuf,
     },
+    /// The paper's spacing study over whole passages on the 12,399-particle assembly at the
+    /// calibrated k_n: the medium chain, the file at 20.3 MN/m shaken down at it, the three
+    /// passages (checkpointed; a rerun continues) and the report in
+    /// docs/paper/medium-kn20-passage. About 30 h on one DEM thread.
+    PaperMedium,
 }
 
 /// A workspace package that is an FMU.
@@ -260,6 +265,65 @@ fn descriptions(ws: &Workspace) -> Result<()> {
     Ok(())
 }
 
+/// `cargo xtask paper-medium`: every step skips what is done, so rerunning the command after an
+/// interruption continues (a passage from its last checkpoint, every 0.2 s simulated).
+fn paper_medium(ws: &Workspace) -> Result<()> {
+    run(cargo().current_dir(&ws.root).args([
+        "build",
+        "--release",
+        "--quiet",
+        "-p",
+        "fmu-dem",
+        "--bin",
+        "ballast",
+        "-p",
+        "master",
+    ]))?;
+    let wanted = ws.root.join(medium::CALIBRATED_FILE);
+    let dir = wanted.parent().expect("the file's folder");
+    let file = medium::build(&ws.target.join("release").join("ballast"), dir, true)?;
+    if file != wanted {
+        bail!(
+            "the chain ended with {}, the scenes read {}",
+            file.display(),
+            wanted.display()
+        );
+    }
+    println!("assembly at the calibrated k_n: {}", file.display());
+    package(ws, &[])?;
+    // a copy of the master, so that a rebuild during the hours of a passage leaves it alone
+    let master = dir.join("master");
+    std::fs::copy(ws.target.join("release").join("master"), &master)
+        .with_context(|| format!("copying the master to {}", master.display()))?;
+    for spacing in ["0.51", "0.61", "0.71"] {
+        let scene = format!("scenes/medium-kn20-passage-{spacing}.toml");
+        let out = ws.root.join(format!("out/medium-kn20-passage-{spacing}"));
+        let mut cmd = Command::new(&master);
+        cmd.current_dir(&ws.root)
+            .env("TRACK_COSIM_FMU_DIR", ws.target.join("fmu"));
+        if out.join("summary.toml").exists() {
+            println!("{scene}: done before ({}), skipped", out.display());
+            continue;
+        } else if out.join("checkpoint").exists() {
+            println!(
+                "{scene}: continuing from {}",
+                out.join("checkpoint").display()
+            );
+            cmd.arg("resume").arg(out.join("checkpoint"));
+        } else {
+            println!("{scene}: running (about 6 h on one DEM thread)");
+            cmd.args(["run", &scene]);
+        }
+        run(cmd.args(["--checkpoint-every", "2000", "--quiet"]))?;
+    }
+    run(Command::new(&master).current_dir(&ws.root).args([
+        "report",
+        "scenes/reports/medium-kn20-passage.toml",
+        "--out",
+        "docs/paper/medium-kn20-passage",
+    ]))
+}
+
 fn main() -> Result<()> {
     let cli = Cli::parse();
     let ws = workspace()?;
@@ -308,9 +372,11 @@ fn main() -> Result<()> {
             let last = medium::build(
                 &ws.target.join("release").join("ballast"),
                 &ws.root.join(out_dir),
+                false,
             )?;
             println!("medium assembly: {}", last.display());
             Ok(())
         }
+        Task::PaperMedium => paper_medium(&ws),
     }
 }

@@ -6,6 +6,9 @@
 //! cycles until the assembly is shaken down (window 10, 2 %; cycle 35 on that record). Each step
 //! leaves its file and a `.done` marker; a rerun skips finished steps, and an interrupted
 //! preparation continues from its own checkpoint.
+//!
+//! `cargo xtask paper-medium` continues the chain at the calibrated k_n and runs the spacing
+//! study over whole passages on that file (see [`CALIBRATED_FILE`]).
 
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
@@ -116,14 +119,73 @@ fn chain(dir: &Path) -> Vec<Step> {
     ]
 }
 
+/// Contact stiffness of the 120 MN/m per rail seat calibration (docs/fmu-dem.md, "Calibration").
+pub const CALIBRATED_KN: &str = "2.03e7";
+
+/// The assembly at the calibrated k_n, shaken down at it: what the whole-passage scenes
+/// `scenes/medium-kn20-passage-*.toml` read (relative to the repository root).
+pub const CALIBRATED_FILE: &str = "target/ballast/medium/medium-kn20.bin";
+
+/// The chain, then the shaken-down file re-equilibrated at the calibrated k_n (every stone
+/// free) and conditioned at that k_n until it is shaken down again (a fresh cycle record, since
+/// the shakedown at the new stiffness counts from the re-equilibration).
+fn calibrated_chain(dir: &Path) -> Vec<Step> {
+    let mut steps = chain(dir);
+    let shaken = steps.last().expect("a chain of steps").output.clone();
+    let (eq, kn20) = (dir.join("medium-kn20-eq.bin"), dir.join("medium-kn20.bin"));
+    let args = |a: &[&str]| a.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    steps.push(Step {
+        what: "re-equilibration at the calibrated k_n = 20.3 MN/m, every stone free",
+        output: eq.clone(),
+        record: None,
+        args: args(&[
+            "condition",
+            &path(&shaken),
+            "--kn",
+            CALIBRATED_KN,
+            "--cycles",
+            "0",
+            "--out",
+            &path(&eq),
+        ]),
+    });
+    steps.push(Step {
+        what: "conditioning at the calibrated k_n until shaken down (window 10, 2 %), far shoulders held",
+        output: kn20.clone(),
+        record: None,
+        args: args(&[
+            "condition",
+            &path(&eq),
+            "--cycles",
+            "60",
+            "--hold-beyond",
+            "0.2",
+            "--until-shaken-down",
+            "0.02",
+            "--window",
+            "10",
+            "--out",
+            &path(&kn20),
+            "--csv",
+            &path(&dir.join("medium-kn20.csv")),
+        ]),
+    });
+    steps
+}
+
 /// Runs the chain into `dir` with a copy of the `ballast` binary `built` (so that a rebuild
-/// during the hours of the chain leaves it alone); returns the final file.
-pub fn build(built: &Path, dir: &Path) -> Result<PathBuf> {
+/// during the hours of the chain leaves it alone); returns the final file. With `calibrated`,
+/// the chain continues to the file at the calibrated k_n.
+pub fn build(built: &Path, dir: &Path, calibrated: bool) -> Result<PathBuf> {
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let ballast = dir.join("ballast");
     std::fs::copy(built, &ballast)
         .with_context(|| format!("copying {} to {}", built.display(), ballast.display()))?;
-    let steps = chain(dir);
+    let steps = if calibrated {
+        calibrated_chain(dir)
+    } else {
+        chain(dir)
+    };
     let n = steps.len();
     for (k, step) in steps.iter().enumerate() {
         let done = step.output.with_extension("bin.done");
@@ -179,5 +241,29 @@ mod tests {
             .unwrap()
             .args
             .contains(&"--until-shaken-down".into()));
+    }
+
+    #[test]
+    fn the_calibrated_chain_continues_from_the_shaken_down_file_to_the_scenes_file() {
+        let dir = Path::new("target/ballast/medium");
+        let (base, steps) = (chain(dir), calibrated_chain(dir));
+        assert_eq!(steps.len(), base.len() + 2);
+        for pair in steps.windows(2) {
+            assert!(pair[1].args.contains(&path(&pair[0].output)));
+        }
+        let eq = &steps[base.len()];
+        let kn = eq.args.iter().position(|a| a == "--kn").expect("--kn");
+        assert_eq!(eq.args[kn + 1], CALIBRATED_KN);
+        let last = steps.last().unwrap();
+        assert_eq!(path(&last.output), CALIBRATED_FILE);
+        assert!(last.args.contains(&"--until-shaken-down".into()));
+        // the whole-passage scenes read that file
+        for s in ["0.51", "0.61", "0.71"] {
+            let scene = Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join(format!("../scenes/medium-kn20-passage-{s}.toml"));
+            let text = std::fs::read_to_string(&scene).unwrap();
+            assert!(text.contains(CALIBRATED_FILE), "{}", scene.display());
+            assert!(text.contains(&format!("tie_spacing = {s}")));
+        }
     }
 }
