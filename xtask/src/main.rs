@@ -265,20 +265,26 @@ fn descriptions(ws: &Workspace) -> Result<()> {
     Ok(())
 }
 
+/// Builds the `ballast` binary in release (and the `extra` cargo arguments' packages).
+fn build_ballast(ws: &Workspace, extra: &[&str]) -> Result<()> {
+    run(cargo()
+        .current_dir(&ws.root)
+        .args([
+            "build",
+            "--release",
+            "--quiet",
+            "-p",
+            "fmu-dem",
+            "--bin",
+            "ballast",
+        ])
+        .args(extra))
+}
+
 /// `cargo xtask paper-medium`: every step skips what is done, so rerunning the command after an
 /// interruption continues (a passage from its last checkpoint, every 0.2 s simulated).
 fn paper_medium(ws: &Workspace) -> Result<()> {
-    run(cargo().current_dir(&ws.root).args([
-        "build",
-        "--release",
-        "--quiet",
-        "-p",
-        "fmu-dem",
-        "--bin",
-        "ballast",
-        "-p",
-        "master",
-    ]))?;
+    build_ballast(ws, &["-p", "master"])?;
     let wanted = ws.root.join(medium::CALIBRATED_FILE);
     let dir = wanted.parent().expect("the file's folder");
     let file = medium::build(&ws.target.join("release").join("ballast"), dir, true)?;
@@ -360,15 +366,7 @@ fn main() -> Result<()> {
             run(&mut test)
         }
         Task::MediumAssembly { out_dir } => {
-            run(cargo().current_dir(&ws.root).args([
-                "build",
-                "--release",
-                "--quiet",
-                "-p",
-                "fmu-dem",
-                "--bin",
-                "ballast",
-            ]))?;
+            build_ballast(&ws, &[])?;
             let last = medium::build(
                 &ws.target.join("release").join("ballast"),
                 &ws.root.join(out_dir),

@@ -30,6 +30,34 @@ fn path(p: &Path) -> String {
     p.display().to_string()
 }
 
+/// Held cycles (far shoulders beyond 0.2 m) from `input` until the last 10 are shaken down
+/// (2 %), at most 60, into `output`; the record in `csv`, continued with `append`.
+fn shakedown(input: &Path, output: &Path, csv: &Path, append: bool) -> Vec<String> {
+    let mut a: Vec<String> = [
+        "condition",
+        &path(input),
+        "--cycles",
+        "60",
+        "--hold-beyond",
+        "0.2",
+        "--until-shaken-down",
+        "0.02",
+        "--window",
+        "10",
+        "--out",
+        &path(output),
+        "--csv",
+        &path(csv),
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    if append {
+        a.push("--append".into());
+    }
+    a
+}
+
 fn chain(dir: &Path) -> Vec<Step> {
     let file = |name: &str| dir.join(name);
     let (prepared, free, held) = (
@@ -98,23 +126,7 @@ fn chain(dir: &Path) -> Vec<Step> {
             what: "conditioning until shaken down (window 10, 2 %), far shoulders held",
             output: shaken.clone(),
             record: Some((csv15, csv_shaken.clone())),
-            args: args(&[
-                "condition",
-                &path(&held),
-                "--cycles",
-                "60",
-                "--hold-beyond",
-                "0.2",
-                "--until-shaken-down",
-                "0.02",
-                "--window",
-                "10",
-                "--out",
-                &path(&shaken),
-                "--csv",
-                &path(&csv_shaken),
-                "--append",
-            ]),
+            args: shakedown(&held, &shaken, &csv_shaken, true),
         },
     ]
 }
@@ -153,22 +165,7 @@ fn calibrated_chain(dir: &Path) -> Vec<Step> {
         what: "conditioning at the calibrated k_n until shaken down (window 10, 2 %), far shoulders held",
         output: kn20.clone(),
         record: None,
-        args: args(&[
-            "condition",
-            &path(&eq),
-            "--cycles",
-            "60",
-            "--hold-beyond",
-            "0.2",
-            "--until-shaken-down",
-            "0.02",
-            "--window",
-            "10",
-            "--out",
-            &path(&kn20),
-            "--csv",
-            &path(&dir.join("medium-kn20.csv")),
-        ]),
+        args: shakedown(&eq, &kn20, &dir.join("medium-kn20.csv"), false),
     });
     steps
 }
