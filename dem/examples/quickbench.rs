@@ -63,7 +63,7 @@ fn main() {
         // QB_ORDER=morton|random: the same packing with the bodies renumbered along a Morton
         // curve of their cells (or at random), to measure what memory order costs
         if let Ok(order) = std::env::var("QB_ORDER") {
-            w = renumbered(&w, &order);
+            w = renumbered(w, &order);
         }
         w.initialize().unwrap();
         // QB_PROFILE=1: split narrow-phase / contact-law timing (must not change the hash)
@@ -108,35 +108,14 @@ fn main() {
 
 /// `w` with its bodies added in another order (walls, shapes, poses, velocities kept; contact
 /// histories start afresh).
-fn renumbered(w: &World, order: &str) -> World {
-    let mut v = World::new(*w.config(), w.contact_table().clone()).unwrap();
-    for s in w.shapes() {
-        v.add_shape(s.clone());
-    }
-    for wall in w.walls() {
-        v.add_wall(*wall).unwrap();
-    }
-    let n = w.body_count();
-    let mut ids: Vec<usize> = (0..n).collect();
-    match order {
-        "morton" => {
-            let cell = 0.07;
-            let key = |b: usize| {
-                let x = w.position(b);
-                let q = |c: f64| ((c + 10.0) / cell) as u64 & 0x1f_ffff;
-                let spread = |mut x: u64| {
-                    x &= 0x1f_ffff;
-                    x = (x | x << 32) & 0x1f00000000ffff;
-                    x = (x | x << 16) & 0x1f0000ff0000ff;
-                    x = (x | x << 8) & 0x100f00f00f00f00f;
-                    x = (x | x << 4) & 0x10c30c30c30c30c3;
-                    (x | x << 2) & 0x1249249249249249
-                };
-                spread(q(x.x)) | spread(q(x.y)) << 1 | spread(q(x.z)) << 2
-            };
-            ids.sort_by_key(|&b| key(b));
-        }
+/// The same world with its bodies renumbered (`World::renumber`, histories kept): along a
+/// Morton curve of 7 cm cells, or at random.
+fn renumbered(mut v: World, order: &str) -> World {
+    let n = v.body_count();
+    let ids: Vec<usize> = match order {
+        "morton" => spatial_order(&(0..n).map(|b| v.position(b)).collect::<Vec<_>>(), 0.07),
         "random" => {
+            let mut ids: Vec<usize> = (0..n).collect();
             let mut r = 0x9e3779b97f4a7c15u64;
             for k in (1..n).rev() {
                 r ^= r << 13;
@@ -144,23 +123,10 @@ fn renumbered(w: &World, order: &str) -> World {
                 r ^= r << 17;
                 ids.swap(k, (r % (k as u64 + 1)) as usize);
             }
+            ids
         }
-        _ => {}
-    }
-    for b in ids {
-        let p = w.body(b);
-        v.add_body(
-            BodySpec::new(p.shape as usize, w.position(b))
-                .scale(p.scale)
-                .density(p.mass / (w.shapes()[p.shape as usize].volume() * p.scale.powi(3)))
-                .orientation(w.orientation(b))
-                .velocity(w.velocity(b))
-                .material(p.material as usize),
-        )
-        .unwrap();
-        let last = v.body_count() - 1;
-        v.set_velocity(last, w.velocity(b), w.angular_velocity(b))
-            .unwrap();
-    }
+        _ => (0..n).collect(),
+    };
+    v.renumber(&ids).unwrap();
     v
 }

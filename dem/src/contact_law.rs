@@ -115,6 +115,18 @@ pub struct ContactHistory {
     pub normal_force: f64,
 }
 
+impl ContactHistory {
+    /// The history of the same contact with its bodies exchanged: the shear displacement of i
+    /// relative to j, and the common-plane cache from j to i.
+    pub fn swapped(self) -> Self {
+        ContactHistory {
+            shear: -self.shear,
+            plane: self.plane.swapped(),
+            ..self
+        }
+    }
+}
+
 /// Evaluates the contact law; returns the force on body j (N) and updates the history.
 ///
 /// `v_rel`: velocity of j relative to i at the contact point (m/s); `m_eff` (kg); `dt` (s);

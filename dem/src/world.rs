@@ -252,6 +252,39 @@ impl Scratch {
     }
 }
 
+/// Body ids along a Morton (Z-order) curve of `cell`-sized cubes (m) of their centroids:
+/// bodies near in space come out near in the order, for [`World::renumber`].
+pub fn spatial_order(positions: &[Vec3], cell: f64) -> Vec<BodyId> {
+    let (mut lo, mut ok) = (
+        Vec3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY),
+        false,
+    );
+    for x in positions {
+        if x.is_finite() {
+            lo = Vec3::new(lo.x.min(x.x), lo.y.min(x.y), lo.z.min(x.z));
+            ok = true;
+        }
+    }
+    if !ok || !(cell > 0.0) {
+        return (0..positions.len()).collect();
+    }
+    let spread = |mut v: u64| {
+        v &= 0x1f_ffff;
+        v = (v | v << 32) & 0x1f_0000_0000_ffff;
+        v = (v | v << 16) & 0x1f_0000_ff00_00ff;
+        v = (v | v << 8) & 0x100f_00f0_0f00_f00f;
+        v = (v | v << 4) & 0x10c3_0c30_c30c_30c3;
+        (v | v << 2) & 0x1249_2492_4924_9249
+    };
+    let q = |c: f64, l: f64| ((c - l) / cell).clamp(0.0, 2_097_151.0) as u64;
+    let key =
+        |x: &Vec3| spread(q(x.x, lo.x)) | spread(q(x.y, lo.y)) << 1 | spread(q(x.z, lo.z)) << 2;
+    let mut ids: Vec<BodyId> = (0..positions.len()).collect();
+    // stable: equal keys keep the old order, so the result is deterministic
+    ids.sort_by_key(|&b| key(&positions[b]));
+    ids
+}
+
 /// A DEM world.
 pub struct World {
     config: SimConfig,
@@ -1127,6 +1160,86 @@ impl World {
             self.prepared = false;
         }
         Ok(())
+    }
+
+    /// Renumbers the bodies: new body `k` is old body `order[k]` (`order` a permutation of the
+    /// body ids). Everything that belongs to a body moves with it, including its place in every
+    /// contact pair (a pair whose bodies change order gets its history reversed), so the run
+    /// continues with the same physics; only the order of the per-body force sums changes (the
+    /// last bits). Memory order is what it is for: bodies that touch are best near in memory
+    /// (see [`spatial_order`]), as LAMMPS sorts its atoms.
+    pub fn renumber(&mut self, order: &[BodyId]) -> Result<(), DemError> {
+        let n = self.props.len();
+        if order.len() != n {
+            return Err(DemError::StateMismatch {
+                state_bodies: order.len(),
+                world_bodies: n,
+            });
+        }
+        // inverse permutation: old id -> new id
+        let mut new_id = vec![u32::MAX; n];
+        for (k, &old) in order.iter().enumerate() {
+            if old >= n || new_id[old] != u32::MAX {
+                return Err(DemError::UnknownIndex {
+                    what: "body (repeated or out of range in the new order)",
+                    index: old,
+                });
+            }
+            new_id[old] = k as u32;
+        }
+        fn permute<T: Clone>(v: &mut Vec<T>, order: &[BodyId]) {
+            if v.len() == order.len() {
+                *v = order.iter().map(|&b| v[b].clone()).collect();
+            }
+        }
+        permute(&mut self.props, order);
+        permute(&mut self.hot, order);
+        permute(&mut self.loads, order);
+        let st = &mut self.state;
+        permute(&mut st.position, order);
+        permute(&mut st.orientation, order);
+        permute(&mut st.velocity, order);
+        permute(&mut st.angular_velocity, order);
+        permute(&mut st.force, order);
+        permute(&mut st.torque, order);
+        permute(&mut st.verlet_position, order);
+        permute(&mut st.verlet_orientation, order);
+        for p in st.pairs.iter_mut() {
+            let (i, j) = (new_id[p.i as usize], new_id[p.j as usize]);
+            if i < j {
+                (p.i, p.j) = (i, j);
+            } else {
+                (p.i, p.j) = (j, i);
+                p.history = p.history.swapped();
+            }
+        }
+        st.pairs.sort_by_key(|p| (p.i, p.j));
+        for p in st.wall_pairs.iter_mut() {
+            p.i = new_id[p.i as usize];
+        }
+        st.wall_pairs.sort_by_key(|p| (p.i, p.j));
+        let sc = &mut self.scratch;
+        permute(&mut sc.motion, order);
+        permute(&mut sc.contact_force, order);
+        permute(&mut sc.contact_torque, order);
+        for b in self.traced.iter_mut() {
+            if *b < n {
+                *b = new_id[*b] as usize;
+            }
+        }
+        for t in self.trace.iter_mut() {
+            if t.body < n {
+                t.body = new_id[t.body] as usize;
+            }
+        }
+        // the per-pair scratch belongs to the old list order
+        self.scratch.geometry.clear();
+        self.scratch.wall_geometry.clear();
+        self.scratch.restart_tracks();
+        let np = self.state.pairs.len();
+        self.scratch.apart_until.clear();
+        self.scratch.apart_until.resize(np, f64::NEG_INFINITY);
+        self.after_restore(true)
     }
 
     /// Turns the common-plane reuse of touching polyhedron pairs on (the default) or off. Both

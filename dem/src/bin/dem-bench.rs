@@ -40,6 +40,24 @@ struct Args {
     /// single run scatters by ±20 %).
     #[arg(long, default_value_t = 3)]
     rounds: usize,
+    /// Time the packings with the bodies renumbered along a Morton curve of 7 cm cells
+    /// (`World::renumber`), as LAMMPS sorts its atoms; default: the order they were poured in.
+    #[arg(long)]
+    morton: bool,
+}
+
+/// `--morton`, set once in `main`.
+static MORTON: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+
+/// The cached packing as timed: in pour order, or renumbered along a Morton curve.
+fn timed(name: &str, kind: ParticleKind, count: usize, rest: bool) -> World {
+    let mut w = settled(name, kind, count, rest);
+    if *MORTON.get().unwrap_or(&false) {
+        let x: Vec<Vec3> = (0..w.body_count()).map(|b| w.position(b)).collect();
+        w.renumber(&dem::spatial_order(&x, 0.07))
+            .expect("a permutation of the bodies");
+    }
+    w
 }
 
 /// Optional wall-clock cap on settling one packing (`DEM_BENCH_SETTLE_S`, seconds). Unset, the
@@ -285,7 +303,7 @@ fn measure(
         .build()
         .expect("pool");
     pool.install(|| {
-        let mut w = settled(name, kind, count, rest);
+        let mut w = timed(name, kind, count, rest);
         w.run(100).expect("warm-up");
         w.reset_profile();
         let r0 = w.plane_reuse_counts();
@@ -320,7 +338,7 @@ fn profile_split(
         .build()
         .expect("pool");
     pool.install(|| {
-        let mut w = settled(name, kind, count, rest);
+        let mut w = timed(name, kind, count, rest);
         w.set_profiling(true);
         w.run(50).expect("warm-up");
         w.reset_profile();
@@ -484,6 +502,10 @@ fn print_profile(p: &dem::Profile, split: bool) {
 
 fn main() {
     let args = <Args as clap::Parser>::parse();
+    MORTON.set(args.morton).expect("set once");
+    if args.morton {
+        println!("bodies renumbered along a Morton curve of 7 cm cells before timing");
+    }
     let t_all = Instant::now();
     let poly = ParticleKind::Polyhedron {
         vertices: 14,

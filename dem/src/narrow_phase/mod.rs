@@ -68,6 +68,18 @@ pub enum Feature {
     Other,
 }
 
+impl Feature {
+    /// The same feature seen with the two bodies' roles exchanged.
+    pub fn swapped(self) -> Self {
+        match self {
+            Feature::FaceA(f) => Feature::FaceB(f),
+            Feature::FaceB(g) => Feature::FaceA(g),
+            Feature::Edges(ea, eb) => Feature::Edges(eb, ea),
+            f => f,
+        }
+    }
+}
+
 /// Pose of a scaled polyhedron: centroid, rotation (body → world) and uniform scale.
 #[derive(Clone, Copy, Debug)]
 pub struct Pose {
@@ -627,6 +639,17 @@ pub struct PlaneCache {
     pub feature: Feature,
     /// Whether the pair touched at the last evaluation.
     pub touching: bool,
+}
+
+impl PlaneCache {
+    /// The cache of the same pair with its bodies exchanged (normal reversed, feature swapped).
+    pub fn swapped(self) -> Self {
+        PlaneCache {
+            normal: -self.normal,
+            feature: self.feature.swapped(),
+            touching: self.touching,
+        }
+    }
 }
 
 /// World-frame face normals of a polyhedron, rotated on first use (stack buffer, no zeroing).
