@@ -1,23 +1,11 @@
 //! Bit-identical results for 1 and 2 threads and across runs; exact rollback.
 
-use dem::{
-    pour_into_box, ContactParams, ContactTable, ParticleKind, PourSpec, SimConfig, State, Vec3,
-    World,
-};
+mod common;
+
+use dem::{ParticleKind, State, Vec3, World};
 
 fn scene(kind: ParticleKind, count: usize) -> World {
-    let cfg = SimConfig {
-        time_step: 2e-5,
-        local_damping: 0.3,
-        ..SimConfig::default()
-    };
-    let mut w = World::new(cfg, ContactTable::uniform(1, ContactParams::ballast())).unwrap();
-    let spec = PourSpec {
-        seed: 42,
-        ..PourSpec::ballast(count, kind, Vec3::ZERO, Vec3::new(1.0, 1.0, 1.0))
-    };
-    pour_into_box(&mut w, &spec).unwrap();
-    w
+    common::poured(count, kind, Vec3::new(1.0, 1.0, 1.0), 42, 0.3)
 }
 
 fn run_in_pool(threads: usize, kind: ParticleKind, count: usize, steps: u64) -> Vec<u8> {

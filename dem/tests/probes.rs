@@ -1,31 +1,16 @@
 //! Probes: acceleration traces, contact list, and that turning probes or split profiling on
 //! does not change the run.
 
-use dem::{
-    pour_into_box, ContactParams, ContactTable, Counterpart, ParticleKind, PourSpec, SimConfig,
-    Vec3, World,
-};
+mod common;
+
+use dem::{Counterpart, ParticleKind, Vec3, World};
 
 fn scene() -> World {
-    let cfg = SimConfig {
-        time_step: 2e-5,
-        ..SimConfig::default()
+    let kind = ParticleKind::Polyhedron {
+        vertices: 12,
+        library: 4,
     };
-    let mut w = World::new(cfg, ContactTable::uniform(1, ContactParams::ballast())).unwrap();
-    let spec = PourSpec {
-        seed: 5,
-        ..PourSpec::ballast(
-            120,
-            ParticleKind::Polyhedron {
-                vertices: 12,
-                library: 4,
-            },
-            Vec3::ZERO,
-            Vec3::new(0.4, 0.4, 1.0),
-        )
-    };
-    pour_into_box(&mut w, &spec).unwrap();
-    w
+    common::poured(120, kind, Vec3::new(0.4, 0.4, 1.0), 5, 0.0)
 }
 
 #[test]

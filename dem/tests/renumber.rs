@@ -1,9 +1,8 @@
 //! `World::renumber`: bodies renumbered (e.g. along a space-filling curve) continue the same run.
 
-use dem::{
-    pour_into_box, spatial_order, ContactParams, ContactTable, DemError, ParticleKind, PourSpec,
-    Rng, SimConfig, State, Vec3, World,
-};
+mod common;
+
+use dem::{spatial_order, DemError, ParticleKind, Rng, State, Vec3, World};
 use std::sync::OnceLock;
 
 /// 300 polyhedra poured into a 0.6 × 0.6 m box and settled until they touch: computed once,
@@ -26,26 +25,11 @@ fn pile() -> World {
 }
 
 fn poured() -> World {
-    let cfg = SimConfig {
-        time_step: 2e-5,
-        local_damping: 0.3,
-        ..SimConfig::default()
+    let kind = ParticleKind::Polyhedron {
+        vertices: 14,
+        library: 8,
     };
-    let mut w = World::new(cfg, ContactTable::uniform(1, ContactParams::ballast())).unwrap();
-    let spec = PourSpec {
-        seed: 7,
-        ..PourSpec::ballast(
-            300,
-            ParticleKind::Polyhedron {
-                vertices: 14,
-                library: 8,
-            },
-            Vec3::ZERO,
-            Vec3::new(0.6, 0.6, 1.5),
-        )
-    };
-    pour_into_box(&mut w, &spec).unwrap();
-    w
+    common::poured(300, kind, Vec3::new(0.6, 0.6, 1.5), 7, 0.3)
 }
 
 fn one_thread<T: Send>(f: impl FnOnce() -> T + Send) -> T {

@@ -2,31 +2,16 @@
 //! zero until the next step), and restoring still continues the run bit-identically; the cheaper
 //! `restore_for_stepping` continues it identically too, its sums reading zero until the step.
 
-use dem::{
-    pour_into_box, ContactParams, ContactTable, ParticleKind, PourSpec, SimConfig, Vec3, World,
-};
+mod common;
+
+use dem::{pour_into_box, ContactParams, ContactTable, ParticleKind, PourSpec, Vec3, World};
 
 fn scene() -> World {
-    let cfg = SimConfig {
-        time_step: 2e-5,
-        local_damping: 0.3,
-        ..SimConfig::default()
+    let kind = ParticleKind::Polyhedron {
+        vertices: 14,
+        library: 4,
     };
-    let mut w = World::new(cfg, ContactTable::uniform(1, ContactParams::ballast())).unwrap();
-    let spec = PourSpec {
-        seed: 7,
-        ..PourSpec::ballast(
-            150,
-            ParticleKind::Polyhedron {
-                vertices: 14,
-                library: 4,
-            },
-            Vec3::ZERO,
-            Vec3::new(0.4, 0.4, 0.4),
-        )
-    };
-    pour_into_box(&mut w, &spec).unwrap();
-    w
+    common::poured(150, kind, Vec3::new(0.4, 0.4, 0.4), 7, 0.3)
 }
 
 /// The scene run until more than 100 contacts touch.
