@@ -1239,7 +1239,11 @@ impl World {
         let np = self.state.pairs.len();
         self.scratch.apart_until.clear();
         self.scratch.apart_until.resize(np, f64::NEG_INFINITY);
-        self.after_restore(true)
+        // the lists are the same ones, renumbered: a rebuild that was due stays due
+        let due = self.needs_rebuild;
+        let r = self.after_restore(true);
+        self.needs_rebuild |= due;
+        r
     }
 
     /// Turns the common-plane reuse of touching polyhedron pairs on (the default) or off. Both
