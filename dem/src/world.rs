@@ -1218,10 +1218,6 @@ impl World {
             p.i = new_id[p.i as usize];
         }
         st.wall_pairs.sort_by_key(|p| (p.i, p.j));
-        let sc = &mut self.scratch;
-        permute(&mut sc.motion, order);
-        permute(&mut sc.contact_force, order);
-        permute(&mut sc.contact_torque, order);
         for b in self.traced.iter_mut() {
             if *b < n {
                 *b = new_id[*b] as usize;
@@ -1232,14 +1228,10 @@ impl World {
                 t.body = new_id[t.body] as usize;
             }
         }
-        // the per-pair scratch belongs to the old list order
-        self.scratch.geometry.clear();
-        self.scratch.wall_geometry.clear();
-        self.scratch.restart_tracks();
-        let np = self.state.pairs.len();
-        self.scratch.apart_until.clear();
-        self.scratch.apart_until.resize(np, f64::NEG_INFINITY);
-        // the lists are the same ones, renumbered: a rebuild that was due stays due
+        // as after a restore: the sum index, motion bounds, separation bounds and reuse records
+        // are made afresh for the new order before the contact sums are evaluated again (or at
+        // the first step of a world not yet prepared); the lists are the same ones,
+        // renumbered, so a rebuild that was due stays due
         let due = self.needs_rebuild;
         let r = self.after_restore(true);
         self.needs_rebuild |= due;
