@@ -129,3 +129,35 @@ fn a_bad_order_is_refused_and_changes_nothing() {
     }
     assert_eq!(before, postcard::to_allocvec(w.state()).unwrap());
 }
+
+#[test]
+fn spatial_order_visits_cells_block_by_block_and_tolerates_bad_input() {
+    // a 4 x 4 x 4 lattice of 10 cm cells, listed in reverse
+    let pts: Vec<Vec3> = (0..64)
+        .rev()
+        .map(|k| {
+            Vec3::new(
+                (k % 4) as f64 + 0.5,
+                ((k / 4) % 4) as f64 + 0.5,
+                (k / 16) as f64 + 0.5,
+            ) * 0.1
+        })
+        .collect();
+    let order = spatial_order(&pts, 0.1);
+    let mut seen = order.clone();
+    seen.sort_unstable();
+    assert_eq!(seen, (0..64).collect::<Vec<_>>());
+    // a Morton curve fills each 2 x 2 x 2 block before the next: the first eight are one block
+    for &b in &order[..8] {
+        let p = pts[b];
+        assert!(p.x < 0.2 && p.y < 0.2 && p.z < 0.2, "{p:?}");
+    }
+    // a NaN position or a non-positive cell gives a valid order, not a panic
+    let mut bad = pts.clone();
+    bad[3] = Vec3::new(f64::NAN, 0.0, 0.0);
+    let mut s = spatial_order(&bad, 0.1);
+    s.sort_unstable();
+    assert_eq!(s, (0..64).collect::<Vec<_>>());
+    assert_eq!(spatial_order(&pts, 0.0), (0..64).collect::<Vec<_>>());
+    assert_eq!(spatial_order(&pts, f64::NAN), (0..64).collect::<Vec<_>>());
+}

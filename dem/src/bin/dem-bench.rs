@@ -38,21 +38,18 @@ struct Args {
     /// Rounds of timings (ours at 1 and 2 threads, then LAMMPS at 1 and 2 ranks, interleaved);
     /// the table gives medians and the range, the ratio per round (on a shared machine a
     /// single run scatters by ±20 %).
-    #[arg(long, default_value_t = 3)]
-    rounds: usize,
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u16).range(1..))]
+    rounds: u16,
     /// Time the packings with the bodies renumbered along a Morton curve of 7 cm cells
     /// (`World::renumber`), as LAMMPS sorts its atoms; default: the order they were poured in.
     #[arg(long)]
     morton: bool,
 }
 
-/// `--morton`, set once in `main`.
-static MORTON: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-
-/// The cached packing as timed: in pour order, or renumbered along a Morton curve.
-fn timed(name: &str, kind: ParticleKind, count: usize, rest: bool) -> World {
+/// The cached packing as timed: in pour order, or renumbered along a Morton curve (`morton`).
+fn timed(name: &str, kind: ParticleKind, count: usize, rest: bool, morton: bool) -> World {
     let mut w = settled(name, kind, count, rest);
-    if *MORTON.get().unwrap_or(&false) {
+    if morton {
         let x: Vec<Vec3> = (0..w.body_count()).map(|b| w.position(b)).collect();
         w.renumber(&dem::spatial_order(&x, 0.07))
             .expect("a permutation of the bodies");
@@ -63,9 +60,14 @@ fn timed(name: &str, kind: ParticleKind, count: usize, rest: bool) -> World {
 /// Optional wall-clock cap on settling one packing (`DEM_BENCH_SETTLE_S`, seconds). Unset, the
 /// deposition runs its fixed simulated time, so the packing is the same on every machine.
 fn settle_wall_limit() -> Option<f64> {
-    std::env::var("DEM_BENCH_SETTLE_S")
-        .ok()
-        .and_then(|s| s.parse().ok())
+    let text = std::env::var("DEM_BENCH_SETTLE_S").ok()?;
+    match text.parse::<f64>() {
+        Ok(cap) if cap > 0.0 => Some(cap),
+        _ => {
+            eprintln!("DEM_BENCH_SETTLE_S = {text:?} is not a positive number of seconds: ignored");
+            None
+        }
+    }
 }
 
 /// Most chunks of the continued deposition at rest (≈ 10 s simulated; the 10k packings reach
@@ -246,21 +248,17 @@ impl Spread {
 fn spread(xs: impl Iterator<Item = f64>) -> Spread {
     let mut v: Vec<f64> = xs.collect();
     v.sort_by(f64::total_cmp);
+    let n = v.len();
+    let median = match n {
+        0 => f64::NAN,
+        _ if n % 2 == 1 => v[n / 2],
+        _ => 0.5 * (v[n / 2 - 1] + v[n / 2]),
+    };
     Spread {
-        median: median(v.iter().copied()),
+        median,
         min: v.first().copied().unwrap_or(f64::NAN),
         max: v.last().copied().unwrap_or(f64::NAN),
-        n: v.len(),
-    }
-}
-
-fn median(xs: impl Iterator<Item = f64>) -> f64 {
-    let mut v: Vec<f64> = xs.collect();
-    v.sort_by(f64::total_cmp);
-    match v.len() {
-        0 => f64::NAN,
-        n if n % 2 == 1 => v[n / 2],
-        n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
+        n,
     }
 }
 
@@ -295,6 +293,7 @@ fn measure(
     kind: ParticleKind,
     count: usize,
     rest: bool,
+    morton: bool,
     threads: usize,
     steps: u64,
 ) -> Measure {
@@ -303,7 +302,7 @@ fn measure(
         .build()
         .expect("pool");
     pool.install(|| {
-        let mut w = timed(name, kind, count, rest);
+        let mut w = timed(name, kind, count, rest, morton);
         w.run(100).expect("warm-up");
         w.reset_profile();
         let r0 = w.plane_reuse_counts();
@@ -331,6 +330,7 @@ fn profile_split(
     kind: ParticleKind,
     count: usize,
     rest: bool,
+    morton: bool,
     steps: u64,
 ) -> dem::Profile {
     let pool = rayon::ThreadPoolBuilder::new()
@@ -338,7 +338,7 @@ fn profile_split(
         .build()
         .expect("pool");
     pool.install(|| {
-        let mut w = timed(name, kind, count, rest);
+        let mut w = timed(name, kind, count, rest, morton);
         w.set_profiling(true);
         w.run(50).expect("warm-up");
         w.reset_profile();
@@ -502,7 +502,6 @@ fn print_profile(p: &dem::Profile, split: bool) {
 
 fn main() {
     let args = <Args as clap::Parser>::parse();
-    MORTON.set(args.morton).expect("set once");
     if args.morton {
         println!("bodies renumbered along a Morton curve of 7 cm cells before timing");
     }
@@ -529,6 +528,7 @@ fn main() {
             kind,
             args.count,
             args.at_rest,
+            args.morton,
             steps_of(name, args.steps).min(500),
         );
         println!(
@@ -549,7 +549,7 @@ fn main() {
         None
     };
     // rounds: ours at 1 and 2 threads for every case, then LAMMPS at 1 and 2 ranks
-    let rounds = args.rounds.max(1);
+    let rounds = args.rounds;
     // [case][threads - 1] -> (per-core wall rate, per-CPU-s rate, CPU share) per round
     let mut ours = vec![[Vec::new(), Vec::new()]; cases.len()];
     // [ranks - 1] -> (per-core wall rate, per-CPU-s rate) per round (None: no loop time)
@@ -559,7 +559,15 @@ fn main() {
         for (c, &(name, kind)) in cases.iter().enumerate() {
             let steps = steps_of(name, args.steps);
             for threads in [1, 2] {
-                let m = measure(name, kind, args.count, args.at_rest, threads, steps);
+                let m = measure(
+                    name,
+                    kind,
+                    args.count,
+                    args.at_rest,
+                    args.morton,
+                    threads,
+                    steps,
+                );
                 println!(
                     "  {name}, {threads} thread(s): {:.3} M particle-steps/s/core wall, {:.3} M per CPU-second ({} steps in {:.2} s, got {:.0} % of {threads} core(s)); {:.1} % of the evaluated polyhedron pairs reused their plane",
                     m.rate_per_core / 1e6,
@@ -603,7 +611,7 @@ fn main() {
             let runs = &ours[c][threads - 1];
             let wall = spread(runs.iter().map(|r| r.0 / 1e6));
             let cpu = spread(runs.iter().map(|r| r.1 / 1e6));
-            let share = median(runs.iter().map(|r| r.2));
+            let share = spread(runs.iter().map(|r| r.2)).median;
             let cpp = stats[c];
             let p = &peer[threads - 1];
             if name == "spheres" && !p.is_empty() && p.iter().all(Option::is_some) {
