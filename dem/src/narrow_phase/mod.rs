@@ -32,7 +32,9 @@ use crate::math::{Mat3, Vec3};
 use crate::shape::{ConvexPolyhedron, MAX_FACE_VERTICES, MAX_VERTICES};
 use serde::{Deserialize, Serialize};
 
+mod buf;
 pub mod reuse;
+use buf::Buf;
 pub use reuse::Track;
 
 /// Geometry of one contact: unit normal from the first to the second body, overlap (m, > 0
@@ -423,11 +425,8 @@ impl Topology {
 #[inline]
 fn arc_max_dot(u: Vec3, v: Vec3, c: Vec3, scale: f64) -> f64 {
     let m = u.dot(c).max(v.dot(c));
-    if m <= 0.0 {
-        m
-    } else {
-        m * scale
-    }
+    // a select, not a branch (m · 1 = m exactly)
+    m * if m > 0.0 { scale } else { 1.0 }
 }
 
 /// Support values of both bodies along the cached normal: per-vertex projections in the body
@@ -436,8 +435,8 @@ struct Supports {
     na: Vec3,
     nb: Vec3,
     /// `da[k]`, `db[k]` are set for the vertices of A and B only.
-    da: [f64; MAX_VERTICES],
-    db: [f64; MAX_VERTICES],
+    da: Buf<f64, { MAX_VERTICES + 1 }>,
+    db: Buf<f64, { MAX_VERTICES + 1 }>,
     max_a: f64,
     min_b: f64,
     d0: f64,
@@ -449,26 +448,22 @@ impl Supports {
     fn along(a: &ConvexPolyhedron, pa: &Pose, b: &ConvexPolyhedron, pb: &Pose, n0: Vec3) -> Self {
         let na = pa.r.tr_mul_vec(n0);
         let nb = pb.r.tr_mul_vec(n0);
-        let mut da = [0.0f64; MAX_VERTICES];
-        let mut db = [0.0f64; MAX_VERTICES];
-        for (d, v) in da.iter_mut().zip(&a.vertices) {
-            *d = na.dot(*v);
-        }
-        for (d, v) in db.iter_mut().zip(&b.vertices) {
-            *d = nb.dot(*v);
-        }
-        let max_a = max4(&da[..a.vertices.len()]);
-        let min_b = -max4_neg(&db[..b.vertices.len()]);
-        let d0 = n0.dot(pa.x) + pa.s * max_a - (n0.dot(pb.x) + pb.s * min_b);
-        Supports {
+        // built in place: a move would copy both buffers
+        let mut s = Supports {
             na,
             nb,
-            da,
-            db,
-            max_a,
-            min_b,
-            d0,
-        }
+            da: Buf::new(),
+            db: Buf::new(),
+            max_a: 0.0,
+            min_b: 0.0,
+            d0: 0.0,
+        };
+        s.da.fill(a.vertices.len(), |k| na.dot(a.vertices[k]));
+        s.db.fill(b.vertices.len(), |k| nb.dot(b.vertices[k]));
+        s.max_a = max4(s.da.as_slice());
+        s.min_b = -max4_neg(s.db.as_slice());
+        s.d0 = n0.dot(pa.x) + pa.s * s.max_a - (n0.dot(pb.x) + pb.s * s.min_b);
+        s
     }
 }
 
@@ -595,10 +590,18 @@ fn edge_pair_overlap(
     let dba = d.dot(bxa);
     let adc = an1.dot(dxc);
     let bdc = an2.dot(dxc);
-    if !(cba * dba < 0.0 && adc * bdc < 0.0 && cba * bdc > 0.0) {
+    if !minkowski_face(cba, dba, adc, bdc) {
         return None;
     }
     edge_axis(a, pa, b, pb, ea, eb)
+}
+
+/// Minkowski-face test of an edge pair from its four triple products (Gregorius 2013): the
+/// Gauss arcs cross. The three comparisons are combined without short-circuit, so the test is
+/// one data-dependent branch, not three.
+#[inline(always)]
+fn minkowski_face(cba: f64, dba: f64, adc: f64, bdc: f64) -> bool {
+    (cba * dba < 0.0) & (adc * bdc < 0.0) & (cba * bdc > 0.0)
 }
 
 /// Support overlap along `e_A × e_B` (oriented from A to B) for an edge pair that passed the
@@ -623,10 +626,9 @@ fn edge_axis(
     if len < 1e-12 * (pa1 - pa0).norm() * (pb1 - pb0).norm() {
         return None;
     }
-    let mut n = n * (1.0 / len);
-    if n.dot(pa0 - pa.x) < 0.0 {
-        n = -n;
-    }
+    // oriented from A to B; the sign is a select (a negation is exact either way)
+    let n = n * (1.0 / len);
+    let n = n * if n.dot(pa0 - pa.x) < 0.0 { -1.0 } else { 1.0 };
     Some((n.dot(pa0 - pb0), n))
 }
 
@@ -987,21 +989,17 @@ fn face_is_local_minimum(
         dmin = dmin.min(nl.dot(*v));
     }
     let tie = dmin + CERT_TOL * len / pi.s;
-    let mut sup = [Vec3::ZERO; MAX_FACE_VERTICES];
-    let mut ns = 0;
+    let mut sup: Buf<Vec3, { MAX_FACE_VERTICES + 1 }> = Buf::new();
     for v in &inc.vertices {
-        if nl.dot(*v) <= tie && ns < sup.len() {
-            sup[ns] = pi.to_world(*v);
-            ns += 1;
+        if nl.dot(*v) <= tie {
+            sup.push_or_hold(pi.to_world(*v), true);
         }
     }
     let lp = refp.face_loop(rf);
-    let mut poly = [Vec3::ZERO; MAX_FACE_VERTICES];
-    for (k, &v) in lp.iter().enumerate() {
-        poly[k] = pr.to_world(refp.vertices[v as usize]);
-    }
-    let poly = &poly[..lp.len()];
-    let sup = &sup[..ns];
+    let mut poly: Buf<Vec3, { MAX_FACE_VERTICES + 1 }> = Buf::new();
+    poly.fill(lp.len(), |k| pr.to_world(refp.vertices[lp[k] as usize]));
+    let poly = poly.as_slice();
+    let sup = sup.as_slice();
     let tol = CERT_TOL * len;
     // intervals of both sets on the in-plane axis `s` overlap (within `tol · |s|`)
     let overlap_on = |s: Vec3| {
@@ -1113,7 +1111,7 @@ fn full_search(
             let dba = arc_d[k].dot(bxa);
             let adc = an1.dot(arc_dxc[k]);
             let bdc = an2.dot(arc_dxc[k]);
-            if !(cba * dba < 0.0 && adc * bdc < 0.0 && cba * bdc > 0.0) {
+            if !minkowski_face(cba, dba, adc, bdc) {
                 continue;
             }
             let eb = arc_e[k] as usize;
@@ -1148,10 +1146,10 @@ fn local_search(
     let eps_b = (LOCAL_SEARCH_EPS * b.bounding_radius * pb.s + d0.max(0.0)) / pb.s;
     let mut near_a = 0u64;
     let mut near_b = 0u64;
-    for (k, d) in sup.da[..a.vertices.len()].iter().enumerate() {
+    for (k, d) in sup.da.as_slice().iter().enumerate() {
         near_a |= ((*d >= max_a - eps_a) as u64) << k;
     }
-    for (k, d) in sup.db[..b.vertices.len()].iter().enumerate() {
+    for (k, d) in sup.db.as_slice().iter().enumerate() {
         near_b |= ((*d <= min_b + eps_b) as u64) << k;
     }
     // the cached feature, re-evaluated in the current pose
@@ -1195,59 +1193,76 @@ fn local_search(
             best.offer(d, n, Feature::FaceB(g as u16));
         }
     }
-    let mut list_ea = [0u16; 3 * MAX_VERTICES];
-    let mut n_ea = 0;
+    // the band edges (a branch: few edges are in the band, so it is mostly predicted)
+    let mut list_ea: Buf<u16, { 3 * MAX_VERTICES }> = Buf::new();
     for (e, &mask) in ta.edge_mask.iter().enumerate() {
         if mask & far_a == 0 {
-            list_ea[n_ea] = e as u16;
-            n_ea += 1;
+            list_ea.push_or_hold(e as u16, true);
         }
     }
-    let mut list_eb = [0u16; 3 * MAX_VERTICES];
-    let mut n_eb = 0;
+    let mut list_eb: Buf<u16, { 3 * MAX_VERTICES }> = Buf::new();
     for (e, &mask) in tb.edge_mask.iter().enumerate() {
         if mask & far_b == 0 {
-            list_eb[n_eb] = e as u16;
-            n_eb += 1;
+            list_eb.push_or_hold(e as u16, true);
         }
     }
-    for &ea in &list_ea[..n_ea] {
-        for &eb in &list_eb[..n_eb] {
+    if list_ea.len() == 0 || list_eb.len() == 0 {
+        return;
+    }
+    // Gauss arcs of B's band edges once (negated normals and their cross product); the test of
+    // every pair is then four dot products, the arithmetic of `edge_pair_overlap`.
+    let (list_ea, list_eb) = (list_ea.as_slice(), list_eb.as_slice());
+    let mut arcs_b: Buf<[Vec3; 3], { 3 * MAX_VERTICES }> = Buf::new();
+    arcs_b.fill(list_eb.len(), |k| {
+        let e2 = &b.edges[list_eb[k] as usize];
+        let c = -fb.get(e2.face_left as usize);
+        let d = -fb.get(e2.face_right as usize);
+        [c, d, d.cross(c)]
+    });
+    let arcs_b = arcs_b.as_slice();
+    for &ea in list_ea {
+        let e1 = &a.edges[ea as usize];
+        let an1 = fa.get(e1.face_left as usize);
+        let an2 = fa.get(e1.face_right as usize);
+        let bxa = an2.cross(an1);
+        for (&[c, d, dxc], &eb) in arcs_b.iter().zip(list_eb) {
             if Feature::Edges(ea, eb) == cached {
                 continue;
             }
-            if let Some((d, n)) = edge_pair_overlap(a, pa, fa, b, pb, fb, ea as usize, eb as usize)
-            {
+            if !minkowski_face(c.dot(bxa), d.dot(bxa), an1.dot(dxc), an2.dot(dxc)) {
+                continue;
+            }
+            if let Some((d, n)) = edge_axis(a, pa, b, pb, ea as usize, eb as usize) {
                 best.offer(d, n, Feature::Edges(ea, eb));
             }
         }
     }
 }
 
-/// Clipping buffer: an incident face (≤ MAX_FACE_VERTICES) clipped by ≤ MAX_FACE_VERTICES
-/// half-spaces has at most 2·MAX_FACE_VERTICES vertices.
-type ClipBuf = [Vec3; 2 * MAX_FACE_VERTICES];
+/// Clipped points kept at most: an incident face (≤ MAX_FACE_VERTICES) clipped by
+/// ≤ MAX_FACE_VERTICES half-spaces has at most 2·MAX_FACE_VERTICES vertices.
+const CLIP_CAP: usize = 2 * MAX_FACE_VERTICES;
 
-/// Sutherland–Hodgman clip of `src[..n]` by the half-space `s·p ≤ off` into `dst`; returns the
-/// new count.
-fn clip(src: &ClipBuf, n: usize, dst: &mut ClipBuf, s: Vec3, off: f64) -> usize {
-    let mut m = 0;
+/// Clipping buffer: `CLIP_CAP` points and one spare slot for the writes that are not kept.
+type ClipBuf = Buf<Vec3, { CLIP_CAP + 1 }>;
+
+/// Sutherland–Hodgman clip of the polygon `src` by the half-space `s·p ≤ off` into `dst`.
+/// Every candidate point is written and only the kept ones are counted, so the loop has no
+/// data-dependent branch (the kept points are those of the branching form).
+fn clip(src: &ClipBuf, dst: &mut ClipBuf, s: Vec3, off: f64) {
+    dst.clear();
+    let src = src.as_slice();
+    let n = src.len();
     for k in 0..n {
         let p = src[k];
         let q = src[if k + 1 == n { 0 } else { k + 1 }];
         let dp = s.dot(p) - off;
         let dq = s.dot(q) - off;
-        if dp <= 0.0 && m < dst.len() {
-            dst[m] = p;
-            m += 1;
-        }
-        if ((dp < 0.0 && dq > 0.0) || (dp > 0.0 && dq < 0.0)) && m < dst.len() {
-            let t = dp / (dp - dq);
-            dst[m] = p + (q - p) * t;
-            m += 1;
-        }
+        dst.push_or_hold(p, dp <= 0.0);
+        let crosses = ((dp < 0.0) & (dq > 0.0)) | ((dp > 0.0) & (dq < 0.0));
+        let t = dp / (dp - dq);
+        dst.push_or_hold(p + (q - p) * t, crosses);
     }
-    m
 }
 
 /// Depth-weighted centroid of the incident face of `inc` clipped by face `rf` of `refp`.
@@ -1292,13 +1307,10 @@ fn face_contact_point_on(
     pi: &Pose,
     g_best: usize,
 ) -> (Vec3, Mat3) {
-    let mut buf_a: ClipBuf = [Vec3::ZERO; 2 * MAX_FACE_VERTICES];
-    let mut buf_b: ClipBuf = [Vec3::ZERO; 2 * MAX_FACE_VERTICES];
     let lp = inc.face_loop(g_best);
-    let mut n = lp.len();
-    for (k, &v) in lp.iter().enumerate() {
-        buf_a[k] = pi.to_world(inc.vertices[v as usize]);
-    }
+    let mut buf_a = ClipBuf::new();
+    buf_a.fill(lp.len(), |k| pi.to_world(inc.vertices[lp[k] as usize]));
+    let mut buf_b = ClipBuf::new();
     let rl = refp.face_loop(rf);
     let plane = nref.dot(pr.x) + pr.s * refp.faces[rf].offset;
     let mut in_a = true;
@@ -1306,10 +1318,12 @@ fn face_contact_point_on(
     for k in 0..rl.len() {
         let b = pr.to_world(refp.vertices[rl[if k + 1 == rl.len() { 0 } else { k + 1 }] as usize]);
         let s = (b - a).cross(nref);
-        n = if in_a {
-            clip(&buf_a, n, &mut buf_b, s, s.dot(a))
+        let n = if in_a {
+            clip(&buf_a, &mut buf_b, s, s.dot(a));
+            buf_b.len()
         } else {
-            clip(&buf_b, n, &mut buf_a, s, s.dot(a))
+            clip(&buf_b, &mut buf_a, s, s.dot(a));
+            buf_a.len()
         };
         in_a = !in_a;
         a = b;
@@ -1317,20 +1331,21 @@ fn face_contact_point_on(
             break;
         }
     }
-    let poly = if in_a { &buf_a } else { &buf_b };
+    let poly = (if in_a { &buf_a } else { &buf_b }).as_slice();
     let mut wsum = 0.0;
     let mut acc = Vec3::ZERO;
-    for p in &poly[..n] {
+    // weights max(depth, 0) without a branch: a zero weight adds +0 (or −0) to sums that
+    // start at +0, which leaves them unchanged
+    for p in poly {
         let depth = plane - nref.dot(*p);
-        if depth > 0.0 {
-            wsum += depth;
-            acc += *p * depth;
-        }
+        let w = if depth > 0.0 { depth } else { 0.0 };
+        wsum += w;
+        acc += *p * w;
     }
     if wsum > 0.0 {
         let c = acc * (1.0 / wsum);
         let mut m2 = Mat3::ZERO;
-        for p in &poly[..n] {
+        for p in poly {
             let depth = plane - nref.dot(*p);
             if depth > 0.0 {
                 let d = *p - c;

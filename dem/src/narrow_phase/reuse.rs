@@ -343,12 +343,12 @@ pub(super) fn budget(
     let k_band = (2.0 * ra.max(rb) + chord) * turn_step;
     let mut near_a = 0u64;
     let mut near_b = 0u64;
-    for (k, d) in sup.da[..a.vertices.len()].iter().enumerate() {
+    for (k, d) in sup.da.as_slice().iter().enumerate() {
         let w = *d - (sup.max_a - eps_a);
         near_a |= ((w >= 0.0) as u64) << k;
         out.take_turn(w.abs() * pa.s, rate_band, k_band);
     }
-    for (k, d) in sup.db[..b.vertices.len()].iter().enumerate() {
+    for (k, d) in sup.db.as_slice().iter().enumerate() {
         let w = (sup.min_b + eps_b) - *d;
         near_b |= ((w >= 0.0) as u64) << k;
         out.take_turn(w.abs() * pb.s, rate_band, k_band);
@@ -468,14 +468,12 @@ fn face_budget(
     let len = refp.bounding_radius * pr.s + inc.bounding_radius * pi.s;
     let tie = CERT_TOL * len;
     let lp = refp.face_loop(rf);
-    let mut poly = [Vec3::ZERO; MAX_FACE_VERTICES];
-    for (k, &v) in lp.iter().enumerate() {
-        poly[k] = pr.to_world(refp.vertices[v as usize]);
-    }
-    let poly = &poly[..lp.len()];
+    let mut poly: Buf<Vec3, { MAX_FACE_VERTICES + 1 }> = Buf::new();
+    poly.fill(lp.len(), |k| pr.to_world(refp.vertices[lp[k] as usize]));
+    let poly = poly.as_slice();
     // in-plane axes of the face edges with the extent of the face along each
-    let mut axes = [(Vec3::ZERO, 0.0, 0.0); MAX_FACE_VERTICES];
-    for k in 0..poly.len() {
+    let mut axes: Buf<(Vec3, f64, f64), { MAX_FACE_VERTICES + 1 }> = Buf::new();
+    axes.fill(poly.len(), |k| {
         let e = poly[if k + 1 == poly.len() { 0 } else { k + 1 }] - poly[k];
         let s = e.cross(n).normalized();
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -484,9 +482,9 @@ fn face_budget(
             lo = lo.min(d);
             hi = hi.max(d);
         }
-        axes[k] = (s, lo, hi);
-    }
-    let axes = &axes[..poly.len()];
+        (s, lo, hi)
+    });
+    let axes = axes.as_slice();
     let mut hmin = f64::INFINITY;
     for v in &inc.vertices {
         hmin = hmin.min(n.dot(pi.to_world(*v)));
