@@ -348,20 +348,6 @@ fn support_min(poly: &ConvexPolyhedron, pose: &Pose, n: Vec3) -> f64 {
 /// values by at most θ·2r_bound, so 0.02 covers 1e-2 rad per step (1000 rad/s at Δt = 1e-5 s).
 pub const LOCAL_SEARCH_EPS: f64 = 0.02;
 
-/// Small fixed bitset (up to 256 members) for candidate features; no allocation.
-#[derive(Clone, Copy, Default)]
-struct Bits([u64; 4]);
-impl Bits {
-    #[inline]
-    fn set(&mut self, i: usize) {
-        self.0[i >> 6] |= 1 << (i & 63);
-    }
-    #[inline]
-    fn get(&self, i: usize) -> bool {
-        self.0[i >> 6] & (1 << (i & 63)) != 0
-    }
-}
-
 /// Vertex bit masks of the faces and edges of a polyhedron (bit `k` = vertex `k`; at most
 /// `MAX_VERTICES` = 64 vertices). Derived from the shape, kept outside every saved type: a face
 /// (edge) lies within the band of the local search when its mask is inside the band's vertex
@@ -654,32 +640,22 @@ impl PlaneCache {
     }
 }
 
-/// World-frame face normals of a polyhedron, rotated on first use (stack buffer, no zeroing).
+/// World-frame face normals of a polyhedron, rotated when asked for. A lazy cache of them cost
+/// more than it saved: its "rotated yet?" branch was mispredicted about 43 k times per step of
+/// the 10k pile, for rotations of 15 flops (same values either way).
 struct FaceNormals<'a> {
     poly: &'a ConvexPolyhedron,
     r: Mat3,
-    n: [std::mem::MaybeUninit<Vec3>; 2 * MAX_VERTICES],
-    have: Bits,
 }
 
 impl<'a> FaceNormals<'a> {
     #[inline]
     fn new(poly: &'a ConvexPolyhedron, pose: &Pose) -> Self {
-        FaceNormals {
-            poly,
-            r: pose.r,
-            n: [std::mem::MaybeUninit::uninit(); 2 * MAX_VERTICES],
-            have: Bits::default(),
-        }
+        FaceNormals { poly, r: pose.r }
     }
     #[inline]
-    fn get(&mut self, f: usize) -> Vec3 {
-        if !self.have.get(f) {
-            self.n[f].write(self.r.mul_vec(self.poly.faces[f].normal));
-            self.have.set(f);
-        }
-        // SAFETY: entry f was written above or on an earlier call (its bit is set).
-        unsafe { self.n[f].assume_init() }
+    fn get(&self, f: usize) -> Vec3 {
+        self.r.mul_vec(self.poly.faces[f].normal)
     }
 }
 
