@@ -359,9 +359,41 @@ pub const LOCAL_SEARCH_EPS: f64 = 0.02;
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Topology {
     face_mask: Vec<u64>,
-    edge_mask: Vec<u64>,
+    /// Per vertex, the set of its edges.
+    vertex_edges: Vec<EdgeSet>,
     inradius: f64,
     arc_scale: Vec<f64>,
+}
+
+/// A set of edges of one shape (bit `e` = edge `e`; a convex polyhedron with at most
+/// `MAX_VERTICES` vertices has fewer than `3·MAX_VERTICES` edges).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct EdgeSet([u64; 3]);
+
+impl EdgeSet {
+    #[inline]
+    fn insert(&mut self, e: usize) {
+        self.0[e >> 6] |= 1 << (e & 63);
+    }
+    #[inline]
+    fn is_empty(&self) -> bool {
+        (self.0[0] | self.0[1] | self.0[2]) == 0
+    }
+    /// The members in ascending order.
+    #[inline]
+    fn iter(self) -> impl Iterator<Item = usize> {
+        (0..3).flat_map(move |w| {
+            let mut bits = self.0[w];
+            std::iter::from_fn(move || {
+                if bits == 0 {
+                    return None;
+                }
+                let e = 64 * w + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                Some(e)
+            })
+        })
+    }
 }
 
 impl Topology {
@@ -370,11 +402,15 @@ impl Topology {
         let face_mask = (0..poly.faces.len())
             .map(|f| poly.face_loop(f).iter().fold(0u64, |m, &v| m | 1 << v))
             .collect();
-        let edge_mask = poly
-            .edges
-            .iter()
-            .map(|e| (1u64 << e.a) | (1u64 << e.b))
-            .collect();
+        assert!(
+            poly.edges.len() <= 3 * MAX_VERTICES,
+            "more edges than an EdgeSet holds"
+        );
+        let mut vertex_edges = vec![EdgeSet::default(); poly.vertices.len()];
+        for (k, e) in poly.edges.iter().enumerate() {
+            vertex_edges[e.a as usize].insert(k);
+            vertex_edges[e.b as usize].insert(k);
+        }
         let inradius = poly
             .faces
             .iter()
@@ -399,10 +435,28 @@ impl Topology {
             .collect();
         Topology {
             face_mask,
-            edge_mask,
+            vertex_edges,
             inradius,
             arc_scale,
         }
+    }
+
+    /// The edges with both ends in the vertex set `near` (bit `k` = vertex `k`): the edges of
+    /// each vertex in `near`, kept when met again from a second one. Work in the number of
+    /// near vertices (a few), not in the number of edges, and no branch per edge.
+    #[inline]
+    pub(crate) fn band_edges(&self, near: u64) -> EdgeSet {
+        let (mut once, mut twice) = ([0u64; 3], [0u64; 3]);
+        let mut m = near;
+        while m != 0 {
+            let inc = &self.vertex_edges[m.trailing_zeros() as usize].0;
+            m &= m - 1;
+            for w in 0..3 {
+                twice[w] |= once[w] & inc[w];
+                once[w] |= inc[w];
+            }
+        }
+        EdgeSet(twice)
     }
 }
 
@@ -1169,25 +1223,18 @@ fn local_search(
             best.offer(d, n, Feature::FaceB(g as u16));
         }
     }
-    // the band edges (a branch: few edges are in the band, so it is mostly predicted)
-    let mut list_ea: Buf<u16, { 3 * MAX_VERTICES }> = Buf::new();
-    for (e, &mask) in ta.edge_mask.iter().enumerate() {
-        if mask & far_a == 0 {
-            list_ea.push_or_hold(e as u16, true);
-        }
+    // the band edges, in ascending order (the order of the exhaustive loops they replace)
+    let (band_a, band_b) = (ta.band_edges(near_a), tb.band_edges(near_b));
+    if band_a.is_empty() || band_b.is_empty() {
+        return;
     }
     let mut list_eb: Buf<u16, { 3 * MAX_VERTICES }> = Buf::new();
-    for (e, &mask) in tb.edge_mask.iter().enumerate() {
-        if mask & far_b == 0 {
-            list_eb.push_or_hold(e as u16, true);
-        }
-    }
-    if list_ea.len() == 0 || list_eb.len() == 0 {
-        return;
+    for e in band_b.iter() {
+        list_eb.push_or_hold(e as u16, true);
     }
     // Gauss arcs of B's band edges once (negated normals and their cross product); the test of
     // every pair is then four dot products, the arithmetic of `edge_pair_overlap`.
-    let (list_ea, list_eb) = (list_ea.as_slice(), list_eb.as_slice());
+    let list_eb = list_eb.as_slice();
     let mut arcs_b: Buf<[Vec3; 3], { 3 * MAX_VERTICES }> = Buf::new();
     arcs_b.fill(list_eb.len(), |k| {
         let e2 = &b.edges[list_eb[k] as usize];
@@ -1196,8 +1243,9 @@ fn local_search(
         [c, d, d.cross(c)]
     });
     let arcs_b = arcs_b.as_slice();
-    for &ea in list_ea {
-        let e1 = &a.edges[ea as usize];
+    for ea in band_a.iter() {
+        let e1 = &a.edges[ea];
+        let ea = ea as u16;
         let an1 = fa.get(e1.face_left as usize);
         let an2 = fa.get(e1.face_right as usize);
         let bxa = an2.cross(an1);
@@ -1487,6 +1535,36 @@ mod tests {
         assert!(polyhedron_polyhedron(&c, &pa, &c, &pb, &mut cache).is_none());
         let n = cache.normal;
         assert!(support_max(&c, &pa, n) < support_min(&c, &pb, n));
+    }
+
+    #[test]
+    fn band_edges_are_the_edges_with_both_ends_near() {
+        use crate::pour::{random_angular_shape, Rng};
+        let mut rng = Rng::new(11);
+        let (mut sizes, mut empty) = (0, 0);
+        for _ in 0..20 {
+            let poly = random_angular_shape(&mut rng, 14).unwrap();
+            let top = Topology::of(&poly);
+            for _ in 0..200 {
+                // vertex sets of 0 to all vertices, as the band gives them
+                let keep = rng.range(0.0, 1.0);
+                let near = (0..poly.vertices.len())
+                    .filter(|_| rng.range(0.0, 1.0) < keep)
+                    .fold(0u64, |m, k| m | 1 << k);
+                let expected: Vec<usize> = (0..poly.edges.len())
+                    .filter(|&e| {
+                        let edge = &poly.edges[e];
+                        near >> edge.a & 1 == 1 && near >> edge.b & 1 == 1
+                    })
+                    .collect();
+                let got: Vec<usize> = top.band_edges(near).iter().collect();
+                assert_eq!(got, expected, "near {near:#b}");
+                assert_eq!(top.band_edges(near).is_empty(), expected.is_empty());
+                sizes += got.len();
+                empty += got.is_empty() as usize;
+            }
+        }
+        assert!(sizes > 1000 && empty > 100, "{sizes} {empty}");
     }
 
     #[test]

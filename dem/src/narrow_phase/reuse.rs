@@ -356,7 +356,6 @@ pub(super) fn budget(
     if !out.worth() {
         return None;
     }
-    let (far_a, far_b) = (!near_a, !near_b);
     // every band face keeps its facing sign, and every offered candidate stays above `best`
     // (δ along a face normal of the fixed body changes by the motion alone)
     let rate_face = SAFETY + chord * rot;
@@ -370,6 +369,7 @@ pub(super) fn budget(
     } else {
         (SAFETY, turn)
     };
+    let (far_a, far_b) = (!near_a, !near_b);
     let mut best_face = f64::INFINITY;
     for (f, &mask) in ta.face_mask.iter().enumerate() {
         if mask & far_a != 0 || Feature::FaceA(f as u16) == feature {
@@ -398,12 +398,10 @@ pub(super) fn budget(
     if !out.worth() {
         return None;
     }
-    for (ea, &ma) in ta.edge_mask.iter().enumerate() {
-        if ma & far_a != 0 {
-            continue;
-        }
-        for (eb, &mb) in tb.edge_mask.iter().enumerate() {
-            if mb & far_b != 0 || Feature::Edges(ea as u16, eb as u16) == feature {
+    let band_b = tb.band_edges(near_b);
+    for ea in ta.band_edges(near_a).iter() {
+        for eb in band_b.iter() {
+            if Feature::Edges(ea as u16, eb as u16) == feature {
                 continue;
             }
             let [cba, dba, adc, bdc] = arc_products(a, fa, b, fb, ea, eb);
