@@ -1312,10 +1312,10 @@ fn incident_face(inc: &ConvexPolyhedron, pi: &Pose, nref: Vec3) -> usize {
     let mut dmin = f64::INFINITY;
     for (g, face) in inc.faces.iter().enumerate() {
         let d = face.normal.dot(nl);
-        if d < dmin {
-            dmin = d;
-            g_best = g;
-        }
+        // selects, not a branch (strict: the first of equals stays)
+        let lower = d < dmin;
+        dmin = if lower { d } else { dmin };
+        g_best = if lower { g } else { g_best };
     }
     g_best
 }
@@ -1369,13 +1369,13 @@ fn face_contact_point_on(
     if wsum > 0.0 {
         let c = acc * (1.0 / wsum);
         let mut m2 = Mat3::ZERO;
+        // the same zero weights: a point above the plane adds a zero matrix
         for p in poly {
             let depth = plane - nref.dot(*p);
-            if depth > 0.0 {
-                let d = *p - c;
-                let d = d - nref * d.dot(nref);
-                m2 = m2.add(&Mat3::outer(d, d).scale(depth));
-            }
+            let w = if depth > 0.0 { depth } else { 0.0 };
+            let d = *p - c;
+            let d = d - nref * d.dot(nref);
+            m2 = m2.add(&Mat3::outer(d, d).scale(w));
         }
         return (c, m2.scale(1.0 / wsum));
     }
