@@ -508,6 +508,19 @@ impl Quat {
     pub fn angle(self) -> f64 {
         2.0 * self.w.abs().min(1.0).acos()
     }
+    /// An upper bound of the rotation angle (rad) without a trigonometric call:
+    /// `2 min(tan(θ/2), π/2)` from the vector and scalar parts (`tan x ≥ x`), within a relative
+    /// `θ²/12` of the angle for small θ.
+    #[inline]
+    pub fn angle_bound(self) -> f64 {
+        let s = (self.x * self.x + self.y * self.y + self.z * self.z).sqrt();
+        let c = self.w.abs();
+        if s < c * std::f64::consts::FRAC_PI_2 {
+            2.0 * (s / c)
+        } else {
+            std::f64::consts::PI
+        }
+    }
 }
 
 #[cfg(test)]
@@ -542,5 +555,16 @@ mod tests {
         let a = q.rotate(v);
         assert!((a.norm() - v.norm()).abs() < 1e-14);
         assert!((q.angle() - 2.3).abs() < 1e-12);
+        // the bound: never below the angle, close to it for small angles
+        assert_eq!(q.angle_bound(), std::f64::consts::PI);
+        for &t in &[0.0, 1e-9, 1e-6, 1e-3, 0.1, 1.0, 2.0, 3.0, 3.14159] {
+            let q = Quat::from_axis_angle(Vec3::new(0.3, -0.5, 0.8).normalized(), t);
+            // (against t: `angle` itself is off by ≈ √ε ≈ 1e-8 rad near 0, acos being flat there)
+            let b = q.angle_bound();
+            assert!(b >= t * (1.0 - 1e-12), "{t}: {b}");
+            if t <= 0.1 {
+                assert!(b <= t * (1.0 + t * t / 10.0) + 1e-15, "{t}: {b}");
+            }
+        }
     }
 }

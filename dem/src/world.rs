@@ -1857,7 +1857,8 @@ impl World {
                     if p.large || p.is_polyhedron {
                         let mut d = (*x - verlet_position[b]).norm();
                         let dq = q.mul(verlet_orientation[b].conjugate());
-                        d += dq.angle() * p.radius;
+                        // a bound of the angle (no acos: this runs for every body and step)
+                        d += dq.angle_bound() * p.radius;
                         d * d
                     } else {
                         (*x - verlet_position[b]).norm_squared()
