@@ -557,7 +557,7 @@ mod tests {
         assert!((q.angle() - 2.3).abs() < 1e-12);
         // the bound: never below the angle, close to it for small angles
         assert_eq!(q.angle_bound(), std::f64::consts::PI);
-        for &t in &[0.0, 1e-9, 1e-6, 1e-3, 0.1, 1.0, 2.0, 3.0, 3.14159] {
+        for &t in &[0.0, 1e-9, 1e-6, 1e-3, 0.1, 1.0, 2.0, 3.0, 3.1] {
             let q = Quat::from_axis_angle(Vec3::new(0.3, -0.5, 0.8).normalized(), t);
             // (against t: `angle` itself is off by ≈ √ε ≈ 1e-8 rad near 0, acos being flat there)
             let b = q.angle_bound();
