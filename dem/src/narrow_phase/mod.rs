@@ -1276,16 +1276,22 @@ type ClipBuf = Buf<Vec3, { CLIP_CAP + 1 }>;
 fn clip(src: &ClipBuf, dst: &mut ClipBuf, s: Vec3, off: f64) {
     dst.clear();
     let src = src.as_slice();
-    let n = src.len();
-    for k in 0..n {
-        let p = src[k];
-        let q = src[if k + 1 == n { 0 } else { k + 1 }];
-        let dp = s.dot(p) - off;
-        let dq = s.dot(q) - off;
+    let Some(&first) = src.first() else {
+        return;
+    };
+    // each point's distance once: the end of one edge is the start of the next
+    let d_first = s.dot(first) - off;
+    let (mut p, mut dp) = (first, d_first);
+    for k in 0..src.len() {
+        let (q, dq) = match src.get(k + 1) {
+            Some(&q) => (q, s.dot(q) - off),
+            None => (first, d_first),
+        };
         dst.push_or_hold(p, dp <= 0.0);
         let crosses = ((dp < 0.0) & (dq > 0.0)) | ((dp > 0.0) & (dq < 0.0));
         let t = dp / (dp - dq);
         dst.push_or_hold(p + (q - p) * t, crosses);
+        (p, dp) = (q, dq);
     }
 }
 
