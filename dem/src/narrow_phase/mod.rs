@@ -483,27 +483,40 @@ struct Supports {
 }
 
 impl Supports {
-    /// `δ(n0) = max_a n0·a − min_b n0·b` with the projections kept for the local search.
-    #[inline]
-    fn along(a: &ConvexPolyhedron, pa: &Pose, b: &ConvexPolyhedron, pb: &Pose, n0: Vec3) -> Self {
-        let na = pa.r.tr_mul_vec(n0);
-        let nb = pb.r.tr_mul_vec(n0);
-        // built in place: a move would copy both buffers
-        let mut s = Supports {
-            na,
-            nb,
+    /// Nothing projected yet (buffers not written).
+    #[inline(always)]
+    fn new() -> Self {
+        Supports {
+            na: Vec3::ZERO,
+            nb: Vec3::ZERO,
             da: Buf::new(),
             db: Buf::new(),
             max_a: 0.0,
             min_b: 0.0,
             d0: 0.0,
-        };
-        s.da.fill(a.vertices.len(), |k| na.dot(a.vertices[k]));
-        s.db.fill(b.vertices.len(), |k| nb.dot(b.vertices[k]));
-        s.max_a = max4(s.da.as_slice());
-        s.min_b = -max4_neg(s.db.as_slice());
-        s.d0 = n0.dot(pa.x) + pa.s * s.max_a - (n0.dot(pb.x) + pb.s * s.min_b);
-        s
+        }
+    }
+
+    /// `δ(n0) = max_a n0·a − min_b n0·b` with the projections kept for the local search,
+    /// computed in place (a returned `Supports` would be copied, both buffers with it).
+    #[inline]
+    fn along(
+        &mut self,
+        a: &ConvexPolyhedron,
+        pa: &Pose,
+        b: &ConvexPolyhedron,
+        pb: &Pose,
+        n0: Vec3,
+    ) {
+        let na = pa.r.tr_mul_vec(n0);
+        let nb = pb.r.tr_mul_vec(n0);
+        self.na = na;
+        self.nb = nb;
+        self.da.fill(a.vertices.len(), |k| na.dot(a.vertices[k]));
+        self.db.fill(b.vertices.len(), |k| nb.dot(b.vertices[k]));
+        self.max_a = max4(self.da.as_slice());
+        self.min_b = -max4_neg(self.db.as_slice());
+        self.d0 = n0.dot(pa.x) + pa.s * self.max_a - (n0.dot(pb.x) + pb.s * self.min_b);
     }
 }
 
@@ -816,7 +829,8 @@ fn common_plane<const TRACK: bool>(
     let mut fb = FaceNormals::new(b, pb);
     let mut best = Best::new();
     if have_axis {
-        let sup = Supports::along(a, pa, b, pb, cache.normal);
+        let mut sup = Supports::new();
+        sup.along(a, pa, b, pb, cache.normal);
         if sup.d0 < 0.0 {
             cache.touching = false;
             return Err(-sup.d0);
