@@ -348,10 +348,11 @@ fn support_min(poly: &ConvexPolyhedron, pose: &Pose, n: Vec3) -> f64 {
 /// values by at most θ·2r_bound, so 0.02 covers 1e-2 rad per step (1000 rad/s at Δt = 1e-5 s).
 pub const LOCAL_SEARCH_EPS: f64 = 0.02;
 
-/// Vertex bit masks of the faces and edges of a polyhedron (bit `k` = vertex `k`; at most
-/// `MAX_VERTICES` = 64 vertices). Derived from the shape, kept outside every saved type: a face
-/// (edge) lies within the band of the local search when its mask is inside the band's vertex
-/// mask, one integer test instead of a walk over its loop.
+/// Vertex bit masks of the faces of a polyhedron (bit `k` = vertex `k`; at most
+/// `MAX_VERTICES` = 64 vertices) and the edges of every vertex. Derived from the shape, kept
+/// outside every saved type: a face lies within the band of the local search when its mask is
+/// inside the band's vertex mask, one integer test instead of a walk over its loop; the band's
+/// edges are found from the edges of its vertices ([`Topology::band_edges`]).
 ///
 /// It also holds what the exhaustive search prunes with: the radius of the largest sphere about
 /// the centroid inside the shape, and per edge `1/cos(θ/2)` of the angle θ between its two face
@@ -624,10 +625,10 @@ fn face_b_overlap(
 fn edge_pair_overlap(
     a: &ConvexPolyhedron,
     pa: &Pose,
-    ra_faces: &mut FaceNormals,
+    ra_faces: &FaceNormals,
     b: &ConvexPolyhedron,
     pb: &Pose,
-    rb_faces: &mut FaceNormals,
+    rb_faces: &FaceNormals,
     ea: usize,
     eb: usize,
 ) -> Option<(f64, Vec3)> {
@@ -825,8 +826,8 @@ fn common_plane<const TRACK: bool>(
         return Err(d2.sqrt() - reach);
     }
     let have_axis = cache.feature != Feature::None;
-    let mut fa = FaceNormals::new(a, pa);
-    let mut fb = FaceNormals::new(b, pb);
+    let fa = FaceNormals::new(a, pa);
+    let fb = FaceNormals::new(b, pb);
     let mut best = Best::new();
     if have_axis {
         let mut sup = Supports::new();
@@ -839,11 +840,11 @@ fn common_plane<const TRACK: bool>(
             a,
             ta,
             pa,
-            &mut fa,
+            &fa,
             b,
             tb,
             pb,
-            &mut fb,
+            &fb,
             &sup,
             cache.feature,
             &mut best,
@@ -861,7 +862,7 @@ fn common_plane<const TRACK: bool>(
                 || !is_local_minimum(a, pa, b, pb, &best))
         {
             best = Best::new();
-            full_search(a, ta, pa, &mut fa, b, tb, pb, &mut fb, &mut best, true);
+            full_search(a, ta, pa, &fa, b, tb, pb, &fb, &mut best, true);
         } else if TRACK && best.feature == cache.feature && best.overlap > 0.0 && track.wait == 0 {
             // certified, touching, and the feature of the cached normal: the next steps may
             // re-evaluate it alone while the pair moves less than the budget
@@ -872,7 +873,7 @@ fn common_plane<const TRACK: bool>(
                 1
             };
             if let Some(g) = reuse::budget(
-                a, ta, pa, &mut fa, b, tb, pb, &mut fb, &sup, &best, reach, d2, frame, steps,
+                a, ta, pa, &fa, b, tb, pb, &fb, &sup, &best, reach, d2, frame, steps,
             ) {
                 track.until = previous[frame as usize] + g.moved;
                 track.turn_until = g.turn;
@@ -887,7 +888,7 @@ fn common_plane<const TRACK: bool>(
             track.wait -= 1;
         }
     } else {
-        full_search(a, ta, pa, &mut fa, b, tb, pb, &mut fb, &mut best, true);
+        full_search(a, ta, pa, &fa, b, tb, pb, &fb, &mut best, true);
     }
     if best.feature == Feature::None {
         // no valid axis (should not happen for closed convex shapes): keep the centre line
@@ -1094,11 +1095,11 @@ fn full_search(
     a: &ConvexPolyhedron,
     ta: &Topology,
     pa: &Pose,
-    fa: &mut FaceNormals,
+    fa: &FaceNormals,
     b: &ConvexPolyhedron,
     tb: &Topology,
     pb: &Pose,
-    fb: &mut FaceNormals,
+    fb: &FaceNormals,
     best: &mut Best,
     prune: bool,
 ) {
@@ -1175,11 +1176,11 @@ fn local_search(
     a: &ConvexPolyhedron,
     ta: &Topology,
     pa: &Pose,
-    fa: &mut FaceNormals,
+    fa: &FaceNormals,
     b: &ConvexPolyhedron,
     tb: &Topology,
     pb: &Pose,
-    fb: &mut FaceNormals,
+    fb: &FaceNormals,
     sup: &Supports,
     cached: Feature,
     best: &mut Best,
@@ -1242,20 +1243,15 @@ fn local_search(
     if band_a.is_empty() || band_b.is_empty() {
         return;
     }
-    let mut list_eb: Buf<u16, { 3 * MAX_VERTICES }> = Buf::new();
-    for e in band_b.iter() {
-        list_eb.push_or_hold(e as u16, true);
-    }
     // Gauss arcs of B's band edges once (negated normals and their cross product); the test of
     // every pair is then four dot products, the arithmetic of `edge_pair_overlap`.
-    let list_eb = list_eb.as_slice();
-    let mut arcs_b: Buf<[Vec3; 3], { 3 * MAX_VERTICES }> = Buf::new();
-    arcs_b.fill(list_eb.len(), |k| {
-        let e2 = &b.edges[list_eb[k] as usize];
+    let mut arcs_b: Buf<(u16, [Vec3; 3]), { 3 * MAX_VERTICES }> = Buf::new();
+    for eb in band_b.iter() {
+        let e2 = &b.edges[eb];
         let c = -fb.get(e2.face_left as usize);
         let d = -fb.get(e2.face_right as usize);
-        [c, d, d.cross(c)]
-    });
+        arcs_b.push_or_hold((eb as u16, [c, d, d.cross(c)]), true);
+    }
     let arcs_b = arcs_b.as_slice();
     for ea in band_a.iter() {
         let e1 = &a.edges[ea];
@@ -1263,7 +1259,7 @@ fn local_search(
         let an1 = fa.get(e1.face_left as usize);
         let an2 = fa.get(e1.face_right as usize);
         let bxa = an2.cross(an1);
-        for (&[c, d, dxc], &eb) in arcs_b.iter().zip(list_eb) {
+        for &(eb, [c, d, dxc]) in arcs_b {
             if Feature::Edges(ea, eb) == cached {
                 continue;
             }
@@ -1614,9 +1610,9 @@ mod tests {
             };
             let run = |prune| {
                 let mut best = Best::new();
-                let (mut fa, mut fb) = (FaceNormals::new(a, &pa), FaceNormals::new(b, &pb));
+                let (fa, fb) = (FaceNormals::new(a, &pa), FaceNormals::new(b, &pb));
                 full_search(
-                    a, &tops[i], &pa, &mut fa, b, &tops[j], &pb, &mut fb, &mut best, prune,
+                    a, &tops[i], &pa, &fa, b, &tops[j], &pb, &fb, &mut best, prune,
                 );
                 best
             };

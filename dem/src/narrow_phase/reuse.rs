@@ -225,9 +225,9 @@ impl Budget {
 #[inline]
 fn arc_products(
     a: &ConvexPolyhedron,
-    fa: &mut FaceNormals,
+    fa: &FaceNormals,
     b: &ConvexPolyhedron,
-    fb: &mut FaceNormals,
+    fb: &FaceNormals,
     ea: usize,
     eb: usize,
 ) -> [f64; 4] {
@@ -262,11 +262,11 @@ pub(super) fn budget(
     a: &ConvexPolyhedron,
     ta: &Topology,
     pa: &Pose,
-    fa: &mut FaceNormals,
+    fa: &FaceNormals,
     b: &ConvexPolyhedron,
     tb: &Topology,
     pb: &Pose,
-    fb: &mut FaceNormals,
+    fb: &FaceNormals,
     sup: &Supports,
     best: &Best,
     reach: f64,
@@ -356,6 +356,7 @@ pub(super) fn budget(
     if !out.worth() {
         return None;
     }
+    let (far_a, far_b) = (!near_a, !near_b);
     // every band face keeps its facing sign, and every offered candidate stays above `best`
     // (δ along a face normal of the fixed body changes by the motion alone)
     let rate_face = SAFETY + chord * rot;
@@ -369,7 +370,6 @@ pub(super) fn budget(
     } else {
         (SAFETY, turn)
     };
-    let (far_a, far_b) = (!near_a, !near_b);
     let mut best_face = f64::INFINITY;
     for (f, &mask) in ta.face_mask.iter().enumerate() {
         if mask & far_a != 0 || Feature::FaceA(f as u16) == feature {
