@@ -557,6 +557,14 @@ mod tests {
         assert!((q.angle() - 2.3).abs() < 1e-12);
         // the bound: never below the angle, close to it for small angles
         assert_eq!(q.angle_bound(), std::f64::consts::PI);
+        // a NaN rotation gives the largest angle, so a list-rebuild check stays conservative
+        let bad = Quat {
+            w: f64::NAN,
+            x: 0.0,
+            y: 0.0,
+            z: 0.0,
+        };
+        assert_eq!(bad.angle_bound(), std::f64::consts::PI);
         for &t in &[0.0, 1e-9, 1e-6, 1e-3, 0.1, 1.0, 2.0, 3.0, 3.1] {
             let q = Quat::from_axis_angle(Vec3::new(0.3, -0.5, 0.8).normalized(), t);
             // (against t: `angle` itself is off by ≈ √ε ≈ 1e-8 rad near 0, acos being flat there)
