@@ -70,6 +70,7 @@ fn main() {
         w.set_profiling(std::env::var("QB_PROFILE").is_ok());
         w.set_plane_reuse(std::env::var("QB_NO_REUSE").is_err());
         w.run(30).unwrap();
+        w.reset_profile();
         let r0 = w.plane_reuse_counts();
         let c0 = cpu();
         let t0 = std::time::Instant::now();
@@ -102,6 +103,15 @@ fn main() {
             m.finish(),
             st.pairs.len(),
             100.0 * reused as f64 / (reused + searched).max(1) as f64
+        );
+        let p = w.profile();
+        println!(
+            "  wall per step (µs): integration {:.1}, broad phase {:.1}, narrow phase + law {:.1}, force sum {:.1}; {} rebuilds",
+            1e6 * p.integration / steps as f64,
+            1e6 * p.broad_phase / steps as f64,
+            1e6 * (p.narrow_phase + p.contact_law) / steps as f64,
+            1e6 * p.force_sum / steps as f64,
+            p.rebuilds
         );
     });
 }
