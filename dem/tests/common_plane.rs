@@ -457,20 +457,105 @@ fn random_trajectories_warm_start_overlap_is_the_minimum() {
 /// of both bodies (translating and tumbling, the overlap following a target), the tracked
 /// evaluation gives the same contact and cache as the search, bit for bit, at every step; the
 /// slow ones reuse the plane in most steps, the fast ones fall back to the search.
+/// Motion of one tracked trajectory: per step, rotations of A and B (axis × angle, rad) and a
+/// drift of A and a slide of B (m); B also follows a target overlap along the exact normal.
+struct Motion {
+    axis_a: Vec3,
+    rate_a: f64,
+    axis_b: Vec3,
+    rate_b: f64,
+    drift_a: Vec3,
+    slide: Vec3,
+}
+
+/// Counts of a tracked trajectory: steps, steps that reused the plane, and of those the ones
+/// that watched a rival candidate.
+#[derive(Default)]
+struct Reuse {
+    steps: u64,
+    reused: u64,
+    watched: u64,
+}
+
+impl Reuse {
+    fn add(&mut self, r: &Reuse) {
+        self.steps += r.steps;
+        self.reused += r.reused;
+        self.watched += r.watched;
+    }
+}
+
+/// Runs 400 steps of `m` from (`pa`, `pb`) and checks at every step that the tracked
+/// evaluation (with its reuse) gives the plain search's contact and cache bit for bit.
+fn tracked_trajectory(
+    a: &ConvexPolyhedron,
+    b: &ConvexPolyhedron,
+    mut pa: Pose,
+    mut pb: Pose,
+    m: &Motion,
+    label: &str,
+) -> Reuse {
+    use dem::narrow_phase::{
+        polyhedron_polyhedron_tracked, reuse::relative_steps, Feature, Topology, Track,
+    };
+    let dt = 1e-5;
+    let (ta, tb) = (Topology::of(a), Topology::of(b));
+    let (mut plain, mut tracked) = (PlaneCache::default(), PlaneCache::default());
+    let mut track = Track::default();
+    let mut out = Reuse::default();
+    for step in 0..400 {
+        let target = 3e-4 + 1e-4 * (step as f64 * 1e-3).sin();
+        let (e, n) = exact_min(a, &pa, b, &pb);
+        let xb = pb.x - n * (target - e) * 0.1 + m.slide;
+        let (qa, qb) = (
+            Quat::from_axis_angle(m.axis_a, m.rate_a),
+            Quat::from_axis_angle(m.axis_b, m.rate_b),
+        );
+        let (va, vb) = (m.drift_a * (1.0 / dt), (xb - pb.x) * (1.0 / dt));
+        pa.x += m.drift_a;
+        pb.x = xb;
+        pa.r = qa.to_matrix().mul_mat(&pa.r);
+        pb.r = qb.to_matrix().mul_mat(&pb.r);
+        let steps = relative_steps(
+            [pa.x, pb.x],
+            [va, vb],
+            [m.axis_a * (m.rate_a / dt), m.axis_b * (m.rate_b / dt)],
+            [a.bounding_radius, b.bounding_radius],
+            dt,
+        );
+        let before = track.reused;
+        let g0 = polyhedron_polyhedron(a, &pa, b, &pb, &mut plain);
+        let g1 = polyhedron_polyhedron_tracked(
+            a,
+            &ta,
+            &pa,
+            b,
+            &tb,
+            &pb,
+            &mut tracked,
+            &mut track,
+            steps,
+        )
+        .ok();
+        assert_eq!(g0, g1, "{label} step {step}: contacts differ");
+        assert_eq!(plain, tracked, "{label} step {step}: caches differ");
+        out.steps += 1;
+        if track.reused > before {
+            out.reused += 1;
+            out.watched += track.rivals.iter().any(|&r| r != Feature::None) as u64;
+        }
+    }
+    out
+}
+
 #[test]
 fn tracked_reuse_gives_the_search_result_bit_for_bit() {
-    use dem::narrow_phase::{
-        polyhedron_polyhedron_tracked, reuse::relative_steps, Topology, Track,
-    };
     let mut rng = Rng::new(0x5eed_0003);
-    let dt = 1e-5;
-    let (mut reused, mut steps_total) = (0u64, 0u64);
-    let (mut slow_reused, mut slow_total) = (0u64, 0u64);
+    let (mut all, mut slow_all) = (Reuse::default(), Reuse::default());
     for t in 0..40 {
         let a = random_shape(&mut rng);
         let b = random_shape(&mut rng);
-        let (ta, tb) = (Topology::of(&a), Topology::of(&b));
-        let mut pa = Pose {
+        let pa = Pose {
             x: Vec3::new(0.3, -0.2, 0.1),
             r: rng.rotation().to_matrix(),
             s: 1.0,
@@ -493,56 +578,30 @@ fn tracked_reuse_gives_the_search_result_bit_for_bit() {
         let (rate_a, rate_b) = (rng.range(0.0, scale), rng.range(0.0, scale));
         let drift_a = rng.unit_vector() * rng.range(0.0, 1e-3 * scale);
         let slide = rng.unit_vector() * rng.range(0.0, 1e-2 * scale);
-        let (mut plain, mut tracked) = (PlaneCache::default(), PlaneCache::default());
-        let mut track = Track::default();
-        for step in 0..400 {
-            let target = 3e-4 + 1e-4 * (step as f64 * 1e-3).sin();
-            let (e, n) = exact_min(&a, &pa, &b, &pb);
-            let xb = pb.x - n * (target - e) * 0.1 + slide;
-            let (qa, qb) = (
-                Quat::from_axis_angle(axis_a, rate_a),
-                Quat::from_axis_angle(axis_b, rate_b),
-            );
-            let (va, vb) = (drift_a * (1.0 / dt), (xb - pb.x) * (1.0 / dt));
-            pa.x += drift_a;
-            pb.x = xb;
-            pa.r = qa.to_matrix().mul_mat(&pa.r);
-            pb.r = qb.to_matrix().mul_mat(&pb.r);
-            let steps = relative_steps(
-                [pa.x, pb.x],
-                [va, vb],
-                [axis_a * (rate_a / dt), axis_b * (rate_b / dt)],
-                [a.bounding_radius, b.bounding_radius],
-                dt,
-            );
-            let before = track.reused;
-            let g0 = polyhedron_polyhedron(&a, &pa, &b, &pb, &mut plain);
-            let g1 = polyhedron_polyhedron_tracked(
-                &a,
-                &ta,
-                &pa,
-                &b,
-                &tb,
-                &pb,
-                &mut tracked,
-                &mut track,
-                steps,
-            )
-            .ok();
-            assert_eq!(g0, g1, "trajectory {t} step {step}: contacts differ");
-            assert_eq!(plain, tracked, "trajectory {t} step {step}: caches differ");
-            let r = (track.reused - before) as u64;
-            reused += r;
-            steps_total += 1;
-            if slow {
-                slow_reused += r;
-                slow_total += 1;
-            }
+        let m = Motion {
+            axis_a,
+            rate_a,
+            axis_b,
+            rate_b,
+            drift_a,
+            slide,
+        };
+        let r = tracked_trajectory(&a, &b, pa, pb, &m, &format!("trajectory {t}"));
+        all.add(&r);
+        if slow {
+            slow_all.add(&r);
         }
     }
-    eprintln!("reused {reused} of {steps_total} steps ({slow_reused} of {slow_total} slow)");
-    assert!(
-        slow_reused as f64 > 0.5 * slow_total as f64,
-        "{slow_reused} of {slow_total}"
+    eprintln!(
+        "reused {} of {} steps ({} of {} slow), {} of them watching a rival",
+        all.reused, all.steps, slow_all.reused, slow_all.steps, all.watched
     );
+    // 93 % of the slow steps with the watched rivals (63 % without them)
+    assert!(
+        slow_all.reused as f64 > 0.85 * slow_all.steps as f64,
+        "{} of {}",
+        slow_all.reused,
+        slow_all.steps
+    );
+    assert!(all.watched > 0, "no reuse watched a rival");
 }

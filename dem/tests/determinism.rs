@@ -87,5 +87,6 @@ fn plane_reuse_gives_the_same_state_byte_for_byte() {
     assert_eq!(with, without, "reuse on vs off");
     assert_eq!(none, 0.0);
     eprintln!("share of evaluations that reused the plane in steps 30000-32000: {share:.3}");
-    assert!(share > 0.2, "reuse share {share}");
+    // 0.44 with the watched rivals and the one-sided band (0.29 before)
+    assert!(share > 0.35, "reuse share {share}");
 }

@@ -789,7 +789,7 @@ pub fn polyhedron_polyhedron_tracked(
     };
     track.moved = [base[0] + steps[0], base[1] + steps[1]];
     if track.moved[track.frame as usize] < track.until && steps[2] < track.turn_until {
-        if let Some(g) = reuse::reevaluate(a, pa, b, pb, cache, track.incident) {
+        if let Some(g) = reuse::reevaluate(a, pa, b, pb, cache, track.incident, &track.rivals) {
             track.reused += 1;
             return Ok(g);
         }
@@ -879,6 +879,7 @@ fn common_plane<const TRACK: bool>(
                 track.turn_until = g.turn;
                 track.frame = frame;
                 track.incident = g.incident;
+                track.rivals = g.rivals;
                 track.backoff = 1;
             } else {
                 track.wait = track.backoff;
@@ -1436,6 +1437,22 @@ fn segment_midpoint(p0: Vec3, p1: Vec3, q0: Vec3, q1: Vec3) -> Vec3 {
     ((p0 + d1 * s) + (q0 + d2 * t)) * 0.5
 }
 
+/// Weight of the edge point in an edge contact's point, from the best face overlap: an edge
+/// lying on a face ties with that face, so the point blends towards the face patch while the
+/// face overlap is within a factor 2 of the edge overlap (continuous; 1 = no blend).
+#[inline]
+fn blend_weight(face_overlap: f64, overlap: f64) -> f64 {
+    let ratio = face_overlap / overlap;
+    let t = ((ratio - 1.2) / 0.8).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+/// Whether a face with overlap `face_overlap` would blend into an edge contact's point.
+#[inline]
+pub(super) fn blends(face_overlap: f64, overlap: f64) -> bool {
+    blend_weight(face_overlap, overlap) < 1.0
+}
+
 #[allow(clippy::too_many_arguments)]
 fn contact_point(
     a: &ConvexPolyhedron,
@@ -1459,11 +1476,7 @@ fn contact_point(
                 pb.to_world(b.vertices[e2.a as usize]),
                 pb.to_world(b.vertices[e2.b as usize]),
             );
-            // An edge lying on a face ties with that face: blend towards the face patch while
-            // the best face overlap is within a factor 2 of the edge overlap (continuous).
-            let ratio = best.face_overlap / best.overlap;
-            let t = ((ratio - 1.2) / 0.8).clamp(0.0, 1.0);
-            let w = t * t * (3.0 - 2.0 * t);
+            let w = blend_weight(best.face_overlap, best.overlap);
             if w < 1.0 {
                 if let Some((fp, patch)) = face(best.face_feature, best.face_normal) {
                     return (fp * (1.0 - w) + edge_point * w, patch.scale(1.0 - w));

@@ -15,6 +15,22 @@
 //! as the search: the state is the same bit for bit. The world's separation skip is the same
 //! idea for pairs that are apart.
 //!
+//! Two things make the budgets longer without giving up exactness:
+//! - **Candidates only need to be a superset.** The search returns the smallest overlap among
+//!   its candidates, the cached feature first (a later candidate must be strictly smaller to
+//!   win). The candidates are the faces and edge pairs whose vertices all lie in the ε band.
+//!   A vertex that leaves the band only removes candidates, so vertices inside the band give
+//!   no budget. The budget looks at the candidates of a band wider by `BAND_EXTRA`, so only a
+//!   vertex beyond that margin limits it, by its distance to the band.
+//! - **Rivals are watched, not budgeted.** A candidate that nearly ties with the feature (an
+//!   edge resting on a face, a face nearly parallel to the contact face) gives a budget of a
+//!   few steps. Up to `RIVALS` such candidates, those with the shortest own budgets, are kept
+//!   in the record and evaluated at every reuse as the search evaluates them. The reuse stops
+//!   when one would win (its overlap below the feature's) or, for an edge contact, would blend
+//!   a face patch into the point. An edge pair's own Minkowski-face test is watched the same
+//!   way. A watched candidate costs one support evaluation per reuse, so only candidates whose
+//!   budget is below `WATCH` times the smallest budget worth having are watched.
+//!
 //! Rates (per metre of relative motion `m`; `r` the moving body's bounding radius, `D = 2 (r_A +
 //! r_B)` the longest chord between two touching bodies, `φ` the angle of an edge pair):
 //! - the moving body turns by at most `m / r`; an edge-pair axis by at most `2 θ / sin φ`;
@@ -34,7 +50,7 @@ const ROUND_REL: f64 = 1e-9;
 /// Edge pairs at an angle below this are never reused (the axis is ill-conditioned).
 const MIN_SIN: f64 = 1e-3;
 /// A budget is worth computing only when it covers this many steps like the present one.
-const WORTH: f64 = 2.0;
+const WORTH: f64 = 4.0;
 
 /// Reuse record of one listed pair (world scratch, never saved: a list build or a restore
 /// starts it afresh).
@@ -51,6 +67,8 @@ pub struct Track {
     pub frame: u8,
     /// Incident face of a face feature's contact patch.
     pub incident: u16,
+    /// Candidates evaluated at every reuse instead of being budgeted (`Feature::None`: unused).
+    pub rivals: [Feature; RIVALS],
     /// Steps to wait before the next budget, and the wait after the next refusal: a budget
     /// that would not pay costs about one search, so a refused pair backs off (up to
     /// `MAX_BACKOFF` steps) instead of trying every step.
@@ -60,6 +78,18 @@ pub struct Track {
     pub reused: u32,
     pub searched: u32,
 }
+
+/// The candidates considered reach this fraction of the band width beyond the band.
+const BAND_EXTRA: f64 = 0.5;
+
+/// Candidates of the search watched at every reuse (those that would give the smallest
+/// budgets): their overlap is evaluated, as the search evaluates it, and compared with the
+/// feature's.
+pub const RIVALS: usize = 2;
+
+/// A candidate is watched only if its own budget covers fewer than this many times the
+/// smallest budget worth having.
+const WATCH: f64 = 5.0;
 
 /// Longest wait (steps) between two budget attempts of a pair.
 pub const MAX_BACKOFF: u8 = 16;
@@ -72,6 +102,7 @@ impl Default for Track {
             turn_until: f64::NEG_INFINITY,
             frame: 0,
             incident: 0,
+            rivals: [Feature::None; RIVALS],
             wait: 0,
             backoff: 1,
             reused: 0,
@@ -118,6 +149,7 @@ pub(super) fn reevaluate(
     pb: &Pose,
     cache: &mut PlaneCache,
     incident: u16,
+    rivals: &[Feature; RIVALS],
 ) -> Option<ContactGeometry> {
     let feature = cache.feature;
     let (overlap, normal) = match feature {
@@ -129,12 +161,48 @@ pub(super) fn reevaluate(
             let n = pb.r.mul_vec(b.faces[g as usize].normal);
             face_b_overlap(a, pa, b, pb, g as usize, n)
         }
+        // the pair's own Minkowski-face test too when it is watched (as the search evaluates
+        // a cached edge pair), rather than budgeted
+        Feature::Edges(ea, eb) if rivals.contains(&feature) => edge_pair_overlap(
+            a,
+            pa,
+            &FaceNormals::new(a, pa),
+            b,
+            pb,
+            &FaceNormals::new(b, pb),
+            ea as usize,
+            eb as usize,
+        )?,
         Feature::Edges(ea, eb) => edge_axis(a, pa, b, pb, ea as usize, eb as usize)?,
         _ => return None,
     };
     let round = ROUND_ABS + ROUND_REL * (a.bounding_radius * pa.s + b.bounding_radius * pb.s);
     if !(overlap > 2.0 * round) {
         return None;
+    }
+    // a rival the search would prefer (offered first, the feature keeps ties), or a face that
+    // would blend into an edge contact's point: the search decides
+    let edges = matches!(feature, Feature::Edges(..));
+    for &rival in rivals {
+        let d = match rival {
+            Feature::FaceA(f) => {
+                let n = pa.r.mul_vec(a.faces[f as usize].normal);
+                face_a_overlap(a, pa, b, pb, f as usize, n).0
+            }
+            Feature::FaceB(g) => {
+                let n = pb.r.mul_vec(b.faces[g as usize].normal);
+                face_b_overlap(a, pa, b, pb, g as usize, n).0
+            }
+            Feature::Edges(..) if rival == feature => continue,
+            Feature::Edges(ea, eb) => match edge_axis(a, pa, b, pb, ea as usize, eb as usize) {
+                Some((d, _)) => d,
+                None => continue,
+            },
+            _ => continue,
+        };
+        if d < overlap || (edges && !matches!(rival, Feature::Edges(..)) && blends(d, overlap)) {
+            return None;
+        }
     }
     let (point, patch) = match feature {
         Feature::FaceA(f) => {
@@ -169,6 +237,7 @@ pub(super) fn reevaluate(
 }
 
 /// Running minima of the two budgets: relative motion (m) and one step's rotation (rad).
+#[derive(Clone, Copy)]
 struct Budget {
     /// Relative motion (m) since the evaluation that left the cached normal.
     moved: f64,
@@ -214,10 +283,91 @@ impl Budget {
         };
     }
 
+    /// An empty budget with the same parameters (one candidate's own).
+    #[inline]
+    fn fresh(&self) -> Budget {
+        Budget {
+            m: f64::INFINITY,
+            t: f64::INFINITY,
+            ..*self
+        }
+    }
+
+    /// Both budgets as multiples of the smallest worth having (smaller binds sooner).
+    #[inline]
+    fn key(&self) -> f64 {
+        let m = (self.m - self.moved) / self.floor.max(1e-300);
+        m.min(self.t / self.turn_floor.max(1e-300))
+    }
+
+    /// Takes another budget's limits into this one.
+    #[inline]
+    fn merge(&mut self, other: &Budget) {
+        self.m = self.m.min(other.m);
+        self.t = self.t.min(other.t);
+    }
+
     /// Whether the budgets are still worth the rest of the computation.
     #[inline]
     fn worth(&self) -> bool {
         self.m - self.moved > self.floor && self.t > self.turn_floor
+    }
+}
+
+/// The candidates with the smallest own budgets, kept to be watched instead of budgeted.
+struct Rivals {
+    kept: [(Feature, Budget); RIVALS],
+    len: usize,
+}
+
+impl Rivals {
+    fn new(empty: Budget) -> Self {
+        Rivals {
+            kept: [(Feature::None, empty); RIVALS],
+            len: 0,
+        }
+    }
+
+    /// Candidate `feature` with its own budget `own`: kept if it is among the `RIVALS`
+    /// smallest so far; the one it displaces, or itself, goes into `out`.
+    #[inline]
+    fn offer(&mut self, feature: Feature, own: Budget, out: &mut Budget) {
+        // a long budget is cheaper than watching (an evaluation at every reuse)
+        if !(own.key() < WATCH) {
+            out.merge(&own);
+            return;
+        }
+        if self.len < RIVALS {
+            self.kept[self.len] = (feature, own);
+            self.len += 1;
+            return;
+        }
+        let (mut worst, mut key) = (0, self.kept[0].1.key());
+        for k in 1..RIVALS {
+            let kk = self.kept[k].1.key();
+            if kk > key {
+                (worst, key) = (k, kk);
+            }
+        }
+        if own.key() < key {
+            out.merge(&self.kept[worst].1);
+            self.kept[worst] = (feature, own);
+        } else {
+            out.merge(&own);
+        }
+    }
+
+    /// The rivals still worth watching once `out` holds every other limit: those whose own
+    /// budget is shorter (the others would not bind).
+    fn watched(&self, out: &Budget) -> [Feature; RIVALS] {
+        let mut w = [Feature::None; RIVALS];
+        let (m, t) = (out.m, out.t);
+        for (k, (feature, own)) in self.kept[..self.len].iter().enumerate() {
+            if !(own.m >= m && own.t >= t) {
+                w[k] = *feature;
+            }
+        }
+        w
     }
 }
 
@@ -251,6 +401,8 @@ pub(super) struct Grant {
     pub turn: f64,
     /// Incident face of a face feature.
     pub incident: u16,
+    /// Candidates to evaluate at every reuse.
+    pub rivals: [Feature; RIVALS],
 }
 
 /// Budgets of a touching pair whose certified local search kept its cached feature
@@ -295,6 +447,7 @@ pub(super) fn budget(
         Feature::Edges(ea, eb) => Some(EdgeLines::of(a, pa, b, pb, ea as usize, eb as usize)),
         _ => None,
     };
+    let mut rivals = Rivals::new(out.fresh());
     let (turn, turn_step) = match (feature, &lines) {
         (Feature::Edges(ea, eb), Some(c)) => {
             let s = c.sin();
@@ -303,12 +456,14 @@ pub(super) fn budget(
             }
             // the edges stay at an angle of at least half this one ...
             out.take(0.5 * s, rot);
-            // ... and their own Minkowski-face test keeps passing
+            // ... and their own Minkowski-face test keeps passing (or it is watched)
             let p = arc_products(a, fa, b, fb, ea as usize, eb as usize);
-            out.take(
+            let mut own = out.fresh();
+            own.take(
                 p[0].abs().min(p[1].abs()).min(p[2].abs()).min(p[3].abs()),
                 2.0 * rot,
             );
+            rivals.offer(feature, own, &mut out);
             (2.0 * rot / s, 4.0 * SAFETY / s)
         }
         _ => (0.0, SAFETY),
@@ -343,15 +498,24 @@ pub(super) fn budget(
     let k_band = (2.0 * ra.max(rb) + chord) * turn_step;
     let mut near_a = 0u64;
     let mut near_b = 0u64;
+    let (tau_a, tau_b) = (BAND_EXTRA * eps_a, BAND_EXTRA * eps_b);
     for (k, d) in sup.da.as_slice().iter().enumerate() {
         let w = *d - (sup.max_a - eps_a);
-        near_a |= ((w >= 0.0) as u64) << k;
-        out.take_turn(w.abs() * pa.s, rate_band, k_band);
+        near_a |= ((w >= -tau_a) as u64) << k;
+        out.take_turn(
+            if w >= -tau_a { f64::INFINITY } else { -w } * pa.s,
+            rate_band,
+            k_band,
+        );
     }
     for (k, d) in sup.db.as_slice().iter().enumerate() {
         let w = (sup.min_b + eps_b) - *d;
-        near_b |= ((w >= 0.0) as u64) << k;
-        out.take_turn(w.abs() * pb.s, rate_band, k_band);
+        near_b |= ((w >= -tau_b) as u64) << k;
+        out.take_turn(
+            if w >= -tau_b { f64::INFINITY } else { -w } * pb.s,
+            rate_band,
+            k_band,
+        );
     }
     if !out.worth() {
         return None;
@@ -370,30 +534,51 @@ pub(super) fn budget(
     } else {
         (SAFETY, turn)
     };
-    let mut best_face = f64::INFINITY;
+    // an edge contact: no blend with a face patch, every offered face's overlap stays above
+    // twice the edge overlap
+    let edges = matches!(feature, Feature::Edges(..));
+    let rate_blend = rate_face + 2.0 * rate_f;
     for (f, &mask) in ta.face_mask.iter().enumerate() {
         if mask & far_a != 0 || Feature::FaceA(f as u16) == feature {
             continue;
         }
+        let mut own = out.fresh();
         let c = a.faces[f].normal.dot(sup.na);
-        out.take_turn(c.abs(), turn_face_a, turn_step);
+        own.take_turn(c.abs(), turn_face_a, turn_step);
         if c > 0.0 {
             let (d, _) = face_a_overlap(a, pa, b, pb, f, fa.get(f));
-            out.take(d - best.overlap, rate_face_a + rate_f);
-            best_face = best_face.min(d);
+            own.take(d - best.overlap, rate_face_a + rate_f);
+            if edges {
+                // blending now: the reuse does not compute a blended point
+                let margin = d - 2.0 * best.overlap - 1e-9 * best.overlap;
+                if !(margin > 0.0) {
+                    return None;
+                }
+                own.take(margin, rate_blend);
+            }
         }
+        rivals.offer(Feature::FaceA(f as u16), own, &mut out);
     }
     for (g, &mask) in tb.face_mask.iter().enumerate() {
         if mask & far_b != 0 || Feature::FaceB(g as u16) == feature {
             continue;
         }
+        let mut own = out.fresh();
         let c = b.faces[g].normal.dot(sup.nb);
-        out.take_turn(c.abs(), turn_face_b, turn_step);
+        own.take_turn(c.abs(), turn_face_b, turn_step);
         if c < 0.0 {
             let (d, _) = face_b_overlap(a, pa, b, pb, g, fb.get(g));
-            out.take(d - best.overlap, rate_face_b + rate_f);
-            best_face = best_face.min(d);
+            own.take(d - best.overlap, rate_face_b + rate_f);
+            if edges {
+                // blending now: the reuse does not compute a blended point
+                let margin = d - 2.0 * best.overlap - 1e-9 * best.overlap;
+                if !(margin > 0.0) {
+                    return None;
+                }
+                own.take(margin, rate_blend);
+            }
         }
+        rivals.offer(Feature::FaceB(g as u16), own, &mut out);
     }
     if !out.worth() {
         return None;
@@ -404,15 +589,17 @@ pub(super) fn budget(
             if Feature::Edges(ea as u16, eb as u16) == feature {
                 continue;
             }
+            let mut own = out.fresh();
             let [cba, dba, adc, bdc] = arc_products(a, fa, b, fb, ea, eb);
             if cba * dba < 0.0 && adc * bdc < 0.0 && cba * bdc > 0.0 {
-                // offered: its overlap stays above `best`'s
+                // offered: its overlap stays above `best`'s (no budget for nearly parallel
+                // edges: watched, or no reuse)
                 let s = EdgeLines::of(a, pa, b, pb, ea, eb).sin();
                 match edge_axis(a, pa, b, pb, ea, eb) {
                     Some((d, _)) if s > MIN_SIN => {
-                        out.take(d - best.overlap, SAFETY + chord * 2.0 * rot / s + rate_f)
+                        own.take(d - best.overlap, SAFETY + chord * 2.0 * rot / s + rate_f)
                     }
-                    _ => return None,
+                    _ => own.m = -1.0,
                 }
             } else {
                 // not offered: one failing condition keeps failing
@@ -426,18 +613,12 @@ pub(super) fn budget(
                 if !(cba * bdc > 0.0) {
                     m = m.max(cba.abs().min(bdc.abs()));
                 }
-                out.take(m, 2.0 * rot);
+                own.take(m, 2.0 * rot);
             }
+            rivals.offer(Feature::Edges(ea as u16, eb as u16), own, &mut out);
         }
     }
-    // an edge contact: no blend with a face patch, the best face overlap stays above twice
-    // the edge overlap
-    if matches!(feature, Feature::Edges(..)) && best_face.is_finite() {
-        out.take(
-            best_face - 2.0 * best.overlap - 1e-9 * best.overlap,
-            rate_face + 2.0 * rate_f,
-        );
-    }
+    let rivals = rivals.watched(&out);
     if !out.worth() {
         return None;
     }
@@ -445,6 +626,7 @@ pub(super) fn budget(
         moved: out.m,
         turn: out.t,
         incident: incident as u16,
+        rivals,
     })
 }
 
