@@ -538,6 +538,19 @@ pub(super) fn budget(
     // twice the edge overlap
     let edges = matches!(feature, Feature::Edges(..));
     let rate_blend = rate_face + 2.0 * rate_f;
+    // an offered face with overlap `d` (changing by `rate` per metre, plus the feature's
+    // rate): false when it blends now (the reuse does not compute a blended point)
+    let offered_face = |own: &mut Budget, d: f64, rate: f64| {
+        own.take(d - best.overlap, rate + rate_f);
+        if edges {
+            let margin = d - 2.0 * best.overlap - 1e-9 * best.overlap;
+            if !(margin > 0.0) {
+                return false;
+            }
+            own.take(margin, rate_blend);
+        }
+        true
+    };
     for (f, &mask) in ta.face_mask.iter().enumerate() {
         if mask & far_a != 0 || Feature::FaceA(f as u16) == feature {
             continue;
@@ -547,14 +560,8 @@ pub(super) fn budget(
         own.take_turn(c.abs(), turn_face_a, turn_step);
         if c > 0.0 {
             let (d, _) = face_a_overlap(a, pa, b, pb, f, fa.get(f));
-            own.take(d - best.overlap, rate_face_a + rate_f);
-            if edges {
-                // blending now: the reuse does not compute a blended point
-                let margin = d - 2.0 * best.overlap - 1e-9 * best.overlap;
-                if !(margin > 0.0) {
-                    return None;
-                }
-                own.take(margin, rate_blend);
+            if !offered_face(&mut own, d, rate_face_a) {
+                return None;
             }
         }
         rivals.offer(Feature::FaceA(f as u16), own, &mut out);
@@ -568,14 +575,8 @@ pub(super) fn budget(
         own.take_turn(c.abs(), turn_face_b, turn_step);
         if c < 0.0 {
             let (d, _) = face_b_overlap(a, pa, b, pb, g, fb.get(g));
-            own.take(d - best.overlap, rate_face_b + rate_f);
-            if edges {
-                // blending now: the reuse does not compute a blended point
-                let margin = d - 2.0 * best.overlap - 1e-9 * best.overlap;
-                if !(margin > 0.0) {
-                    return None;
-                }
-                own.take(margin, rate_blend);
+            if !offered_face(&mut own, d, rate_face_b) {
+                return None;
             }
         }
         rivals.offer(Feature::FaceB(g as u16), own, &mut out);
