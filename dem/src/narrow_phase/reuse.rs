@@ -134,6 +134,30 @@ pub fn relative_steps(x: [Vec3; 2], v: [Vec3; 2], w: [Vec3; 2], r: [f64; 2], dt:
     ]
 }
 
+/// Overlap and normal of a face or edge-pair candidate, with the arithmetic of the local
+/// search (`None` for parallel edges and for other features).
+#[inline]
+fn candidate_overlap(
+    a: &ConvexPolyhedron,
+    pa: &Pose,
+    b: &ConvexPolyhedron,
+    pb: &Pose,
+    feature: Feature,
+) -> Option<(f64, Vec3)> {
+    match feature {
+        Feature::FaceA(f) => {
+            let n = pa.r.mul_vec(a.faces[f as usize].normal);
+            Some(face_a_overlap(a, pa, b, pb, f as usize, n))
+        }
+        Feature::FaceB(g) => {
+            let n = pb.r.mul_vec(b.faces[g as usize].normal);
+            Some(face_b_overlap(a, pa, b, pb, g as usize, n))
+        }
+        Feature::Edges(ea, eb) => edge_axis(a, pa, b, pb, ea as usize, eb as usize),
+        _ => None,
+    }
+}
+
 /// The cached feature re-evaluated alone, as the search evaluates it; `None` when it no longer
 /// overlaps (the caller then searches). `cache` changes only on `Some`.
 ///
@@ -153,14 +177,6 @@ pub(super) fn reevaluate(
 ) -> Option<ContactGeometry> {
     let feature = cache.feature;
     let (overlap, normal) = match feature {
-        Feature::FaceA(f) => {
-            let n = pa.r.mul_vec(a.faces[f as usize].normal);
-            face_a_overlap(a, pa, b, pb, f as usize, n)
-        }
-        Feature::FaceB(g) => {
-            let n = pb.r.mul_vec(b.faces[g as usize].normal);
-            face_b_overlap(a, pa, b, pb, g as usize, n)
-        }
         // the pair's own Minkowski-face test too when it is watched (as the search evaluates
         // a cached edge pair), rather than budgeted
         Feature::Edges(ea, eb) if rivals.contains(&feature) => edge_pair_overlap(
@@ -173,8 +189,7 @@ pub(super) fn reevaluate(
             ea as usize,
             eb as usize,
         )?,
-        Feature::Edges(ea, eb) => edge_axis(a, pa, b, pb, ea as usize, eb as usize)?,
-        _ => return None,
+        _ => candidate_overlap(a, pa, b, pb, feature)?,
     };
     let round = ROUND_ABS + ROUND_REL * (a.bounding_radius * pa.s + b.bounding_radius * pb.s);
     if !(overlap > 2.0 * round) {
@@ -184,21 +199,12 @@ pub(super) fn reevaluate(
     // would blend into an edge contact's point: the search decides
     let edges = matches!(feature, Feature::Edges(..));
     for &rival in rivals {
-        let d = match rival {
-            Feature::FaceA(f) => {
-                let n = pa.r.mul_vec(a.faces[f as usize].normal);
-                face_a_overlap(a, pa, b, pb, f as usize, n).0
-            }
-            Feature::FaceB(g) => {
-                let n = pb.r.mul_vec(b.faces[g as usize].normal);
-                face_b_overlap(a, pa, b, pb, g as usize, n).0
-            }
-            Feature::Edges(..) if rival == feature => continue,
-            Feature::Edges(ea, eb) => match edge_axis(a, pa, b, pb, ea as usize, eb as usize) {
-                Some((d, _)) => d,
-                None => continue,
-            },
-            _ => continue,
+        // (an edge feature watching itself: its Minkowski-face test, above)
+        if rival == feature {
+            continue;
+        }
+        let Some((d, _)) = candidate_overlap(a, pa, b, pb, rival) else {
+            continue;
         };
         if d < overlap || (edges && !matches!(rival, Feature::Edges(..)) && blends(d, overlap)) {
             return None;
