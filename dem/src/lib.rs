@@ -36,6 +36,7 @@ pub mod narrow_phase;
 pub mod pour;
 pub mod probes;
 pub mod shape;
+mod split;
 pub mod world;
 
 pub use body::{BodyId, BodyProps, BodySpec, Motion, PointLoad, ShapeId, Wall};

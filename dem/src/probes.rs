@@ -63,6 +63,10 @@ pub struct Profile {
     pub steps: u64,
     /// Number of Verlet-list rebuilds.
     pub rebuilds: u64,
+    /// Parallel force passes over body ranges (few pairs crossing the ranges; no gather).
+    pub ranged_passes: u64,
+    /// Parallel force passes through the per-pair buffer, gathered per body.
+    pub buffered_passes: u64,
 }
 
 impl Profile {

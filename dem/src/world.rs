@@ -1,10 +1,13 @@
 //! The world: bodies, walls, contact table, state, and the step pipeline
 //! (kick–drift → broad phase → narrow phase + contact law per pair → force sum per body → kick).
 //!
-//! Determinism: forces of every pair are computed in parallel into a per-pair buffer; each body
-//! then sums its pairs in a fixed order (pairs where it is first, in list order; pairs where it
-//! is second, in list order; walls, in list order). No float atomics, no order-dependent
-//! reductions (only `max`, which is exact), so results are bit-identical for any thread count.
+//! Determinism: each body sums its pairs in list order (the list is sorted by `(i, j)`: pairs
+//! where it is second, then pairs where it is first), then its walls. One thread scatters in
+//! that order; several either cut the bodies into ranges (`split`: crossing pairs computed
+//! first, each range then scatters its own pairs and closes its bodies) or, when many pairs
+//! cross, write every pair to a buffer that each body gathers in that order. No float
+//! atomics, no order-dependent reductions (only `min`/`max`, which are exact), so results are
+//! bit-identical for any thread count.
 
 use crate::body::{BodyId, BodyProps, BodySpec, Motion, PointLoad, ShapeId, Wall};
 use crate::broad_phase::build_candidates;
@@ -19,12 +22,23 @@ use crate::narrow_phase::{
 };
 use crate::probes::{AccelerationSample, ContactRecord, Counterpart, Profile};
 use crate::shape::Shape;
+use crate::split::{pieces, Split, Starts};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
 /// Smallest chunk of bodies or pairs handed to one rayon task.
 const PAR_MIN_LEN: usize = 512;
+
+/// Body ranges per thread in the parallel force pass (see `split`). One: more cost more in
+/// crossing pairs than they give in balance (2 per thread: 3–8 % slower on the 10k piles).
+const RANGES_PER_THREAD: usize = 1;
+
+/// Largest share of listed pairs crossing the ranges for which the ranged force pass is
+/// used; above it every pair goes to a buffer that each body gathers. Measured on two
+/// threads: spheres in pour order (16 % crossing) +15 % ranged, polyhedra in pour order
+/// (23 %) −3 %, both in Morton order (2 %) +11 % and +3 %.
+const CROSS_LIMIT: f64 = 0.2;
 
 /// Safety margin of the separation skip (m): absolute part and part per metre of the pair's
 /// bounding radii (covers the rounding of the support values, ≈ 1e-16 relative).
@@ -235,6 +249,13 @@ struct Scratch {
     track: Vec<Track>,
     /// Reused and searched evaluations of the records dropped so far.
     reuse_counts: [u64; 2],
+    /// Body ranges of the parallel force pass (rebuilt with the lists or the thread count).
+    split: Split,
+    /// Results of the pairs that cross `split`'s ranges, in its order.
+    cross_out: Vec<PairOut>,
+    /// The kicked velocities of the ranged pass, swapped into the state after it.
+    velocity_next: Vec<Vec3>,
+    angular_velocity_next: Vec<Vec3>,
     valid: bool,
 }
 
@@ -514,6 +535,43 @@ impl Ctx<'_> {
             torque_i: ri.cross(-f),
             torque_j: rj.cross(f),
         })
+    }
+
+    /// One listed pair, as every force pass evaluates it: `None` when it does not touch (its
+    /// history released) or is known to stay apart (`apart_until`, polyhedra only; nothing is
+    /// read then).
+    #[inline(always)]
+    fn pair(
+        &self,
+        p: &mut PairContact,
+        apart_until: &mut f64,
+        track: &mut Track,
+    ) -> Option<PairOut> {
+        let (i, j) = (p.i as usize, p.j as usize);
+        if self.motion[i] + self.motion[j] < *apart_until {
+            return None;
+        }
+        if !self.hot[i].poly && !self.hot[j].poly {
+            return self.sphere_pair(i, j, &mut p.history, self.dt);
+        }
+        let g = self.pair_geometry_skip(i, j, &mut p.history, apart_until, track);
+        if g.is_none() {
+            self.release_pair(&mut p.history);
+            return None;
+        }
+        Some(self.pair_law(i, j, g, &mut p.history, self.dt))
+    }
+
+    /// One wall pair, as every force pass evaluates it.
+    #[inline(always)]
+    fn wall(&self, p: &mut PairContact) -> WallOut {
+        let (b, w) = (p.i as usize, p.j as usize);
+        if self.hot[b].poly {
+            let g = self.wall_geometry(b, w);
+            self.wall_law(b, w, g, &mut p.history, self.dt)
+        } else {
+            self.sphere_wall(b, w, &mut p.history, self.dt)
+        }
     }
 
     /// History update of a pair that does not touch (same as `pair_law` with no geometry).
@@ -1394,6 +1452,8 @@ impl World {
             .resize(self.state.wall_pairs.len(), WallOut::default());
         s.contact_force.resize(n, Vec3::ZERO);
         s.contact_torque.resize(n, Vec3::ZERO);
+        s.velocity_next.resize(n, Vec3::ZERO);
+        s.angular_velocity_next.resize(n, Vec3::ZERO);
         s.motion.clear();
         s.motion.resize(n, 0.0);
         s.apart_until.clear();
@@ -1401,6 +1461,7 @@ impl World {
             .resize(self.state.pairs.len(), f64::NEG_INFINITY);
         s.restart_tracks();
         s.track.resize(self.state.pairs.len(), Track::default());
+        s.split.invalidate();
         s.valid = true;
     }
 
@@ -1468,6 +1529,7 @@ impl World {
         let serial = rayon::current_num_threads() == 1
             || self.state.pairs.len() + self.state.wall_pairs.len() <= PAR_MIN_LEN;
         let t0 = Instant::now();
+        let mut buffered = false;
         let State {
             position,
             velocity,
@@ -1493,8 +1555,24 @@ impl World {
             motion,
             apart_until,
             track,
+            split,
+            cross_out,
+            velocity_next,
+            angular_velocity_next,
             ..
         } = &mut self.scratch;
+        let pass = BodyPass {
+            gravity: self.config.gravity,
+            alpha: self.config.local_damping,
+            loads: &self.loads,
+            first_start: &*first_start,
+            second_start: &*second_start,
+            wall_start: &*wall_start,
+            rotation: &*rotation,
+            props: &self.props,
+            hot: &self.hot,
+            kick,
+        };
         let ctx = Ctx {
             hot: &self.hot,
             position,
@@ -1589,45 +1667,75 @@ impl World {
                 .zip(apart_until.iter_mut())
                 .zip(track.iter_mut())
             {
-                let (i, j) = (p.i as usize, p.j as usize);
-                // a pair known to stay apart (finite only for polyhedron pairs, whose history
-                // was released when the gap was recorded): nothing else is read
-                if ctx.motion[i] + ctx.motion[j] < *until {
-                    continue;
+                // The gather of the profiled path adds the zeros of a pair that does not
+                // touch; skipping them gives the same bits, as a sum started at +0 never
+                // becomes −0 (x ± 0 = x for every other x).
+                if let Some(o) = ctx.pair(p, until, tr) {
+                    o.scatter(p.i as usize, p.j as usize, contact_force, contact_torque);
+                    // the force alone is kept, for the `contacts()` probe (touching pairs only)
+                    out.force = o.force;
                 }
-                if !ctx.hot[i].poly && !ctx.hot[j].poly {
-                    if let Some(o) = ctx.sphere_pair(i, j, &mut p.history, dt_shear) {
-                        o.scatter(i, j, contact_force, contact_torque);
-                        out.force = o.force;
-                    }
-                    continue;
-                }
-                let g = ctx.pair_geometry_skip(i, j, &mut p.history, until, tr);
-                if g.is_none() {
-                    // The gather adds this pair's zeros; skipping them gives the same bits, as
-                    // a sum started at +0 never becomes −0 (x ± 0 = x for every other x).
-                    ctx.release_pair(&mut p.history);
-                    continue;
-                }
-                let o = ctx.pair_law(i, j, g, &mut p.history, dt_shear);
-                o.scatter(i, j, contact_force, contact_torque);
-                // the force alone is kept, for the `contacts()` probe (touching pairs only)
-                out.force = o.force;
             }
             for (p, out) in wall_pairs.iter_mut().zip(wall_out.iter_mut()) {
-                let (b, w) = (p.i as usize, p.j as usize);
-                let o = if ctx.hot[b].poly {
-                    let g = ctx.wall_geometry(b, w);
-                    ctx.wall_law(b, w, g, &mut p.history, dt_shear)
-                } else {
-                    ctx.sphere_wall(b, w, &mut p.history, dt_shear)
-                };
+                let b = p.i as usize;
+                let o = ctx.wall(p);
                 contact_force[b] += o.force;
                 contact_torque[b] += o.torque;
                 out.force = o.force;
             }
             self.profile.narrow_phase += t0.elapsed().as_secs_f64();
         } else {
+            let threads = rayon::current_num_threads();
+            let starts = Starts {
+                first: first_start,
+                second: second_start,
+                wall: wall_start,
+            };
+            if split.threads != threads {
+                split.refresh(
+                    threads,
+                    threads * RANGES_PER_THREAD,
+                    starts,
+                    pairs.iter().map(|p| (p.i, p.j)),
+                );
+                cross_out.resize(split.cross.len(), PairOut::default());
+            }
+            if split.cross.len() as f64 <= CROSS_LIMIT * pairs.len() as f64 {
+                let (done, seconds) = ranged_pass(
+                    &ctx,
+                    &pass,
+                    split,
+                    cross_out,
+                    Lists {
+                        pairs,
+                        pair_out,
+                        apart_until,
+                        track,
+                        wall_pairs,
+                        wall_out,
+                    },
+                    Sums {
+                        contact_force,
+                        contact_torque,
+                        force,
+                        torque,
+                        velocity: velocity_next,
+                        angular_velocity: angular_velocity_next,
+                    },
+                );
+                split.observe(&seconds, starts, pairs.iter().map(|p| (p.i, p.j)));
+                cross_out.resize(split.cross.len(), PairOut::default());
+                // the kicked velocities were written beside the ones the pairs read
+                std::mem::swap(velocity, velocity_next);
+                std::mem::swap(angular_velocity, angular_velocity_next);
+                // the fused pass is booked as narrow phase + law, its force sum included
+                self.profile.narrow_phase += t0.elapsed().as_secs_f64();
+                self.profile.ranged_passes += 1;
+                return finish_check(done, &self.state);
+            }
+            // too many pairs cross the ranges: every pair to the buffer, gathered per body
+            buffered = true;
+            self.profile.buffered_passes += 1;
             pairs
                 .par_iter_mut()
                 .zip(pair_out.par_iter_mut())
@@ -1635,50 +1743,19 @@ impl World {
                 .zip(track.par_iter_mut())
                 .with_min_len(PAR_MIN_LEN)
                 .for_each(|(((p, out), until), tr)| {
-                    let (i, j) = (p.i as usize, p.j as usize);
-                    if ctx.motion[i] + ctx.motion[j] < *until {
-                        *out = PairOut::default();
-                        return;
-                    }
-                    if !ctx.hot[i].poly && !ctx.hot[j].poly {
-                        *out = ctx
-                            .sphere_pair(i, j, &mut p.history, dt_shear)
-                            .unwrap_or_default();
-                        return;
-                    }
-                    let g = ctx.pair_geometry_skip(i, j, &mut p.history, until, tr);
-                    *out = ctx.pair_law(i, j, g, &mut p.history, dt_shear);
+                    *out = ctx.pair(p, until, tr).unwrap_or_default()
                 });
             wall_pairs
                 .par_iter_mut()
                 .zip(wall_out.par_iter_mut())
                 .with_min_len(PAR_MIN_LEN)
-                .for_each(|(p, out)| {
-                    let (b, w) = (p.i as usize, p.j as usize);
-                    *out = if ctx.hot[b].poly {
-                        let g = ctx.wall_geometry(b, w);
-                        ctx.wall_law(b, w, g, &mut p.history, dt_shear)
-                    } else {
-                        ctx.sphere_wall(b, w, &mut p.history, dt_shear)
-                    };
-                });
-            // without split timing the fused pass is booked as narrow phase + law together
+                .for_each(|(p, out)| *out = ctx.wall(p));
+            // without split timing the pair pass is booked as narrow phase + law together
             self.profile.narrow_phase += t0.elapsed().as_secs_f64();
         }
         let t3 = Instant::now();
-        let gathered = !serial;
-        let gravity = self.config.gravity;
-        let alpha = self.config.local_damping;
-        let loads = &self.loads;
-        let pair_out = &*pair_out;
-        let wall_out = &*wall_out;
-        let first_start = &*first_start;
-        let second_start = &*second_start;
-        let second_list = &*second_list;
-        let wall_start = &*wall_start;
-        let rotation = &*rotation;
-        let props = &self.props;
-        let hot = &self.hot;
+        let gathered = buffered || (self.profiling && !serial);
+        let (pair_out, wall_out, second_list) = (&*pair_out, &*wall_out, &*second_list);
         let (bad, vmax2) = force
             .par_iter_mut()
             .zip(torque.par_iter_mut())
@@ -1689,7 +1766,7 @@ impl World {
             .with_min_len(PAR_MIN_LEN)
             .enumerate()
             .map(|(b, (((((f_out, t_out), cf), ct), v), w))| {
-                let (mut f, mut t) = if gathered {
+                if gathered {
                     let mut f = Vec3::ZERO;
                     let mut t = Vec3::ZERO;
                     for &k in &second_list[second_start[b] as usize..second_start[b + 1] as usize] {
@@ -1707,82 +1784,15 @@ impl World {
                     }
                     *cf = f;
                     *ct = t;
-                    (f, t)
-                } else {
-                    (*cf, *ct)
-                };
-                let k = &hot[b];
-                if k.plain_sphere {
-                    // the general branch below for a free sphere, same arithmetic
-                    f += gravity * k.mass;
-                    if alpha > 0.0
-                        && (first_start[b] != first_start[b + 1]
-                            || second_start[b] != second_start[b + 1]
-                            || wall_start[b] != wall_start[b + 1])
-                        && (cf.norm_squared() > 0.0 || ct.norm_squared() > 0.0)
-                    {
-                        f = local_damping(f, *v, alpha);
-                        t = local_damping(t, *w, alpha);
-                    }
-                    *f_out = f;
-                    *t_out = t;
-                    if !(f.is_finite() && t.is_finite()) {
-                        return (b, 0.0);
-                    }
-                    return match kick {
-                        Some(h) => {
-                            *v += f * (h * k.inv_mass);
-                            *w += t * (h * k.inv_inertia_max);
-                            (usize::MAX, v.norm_squared())
-                        }
-                        None => (usize::MAX, 0.0),
-                    };
                 }
-                let p = &props[b];
-                if p.is_dynamic() {
-                    f += gravity * p.mass;
-                    for l in &loads[b] {
-                        f += l.force;
-                        t += rotation[b].mul_vec(l.point).cross(l.force);
-                    }
-                    // only bodies in contact: free flight must not be slowed down
-                    let touching = first_start[b] != first_start[b + 1]
-                        || second_start[b] != second_start[b + 1]
-                        || wall_start[b] != wall_start[b + 1];
-                    if alpha > 0.0
-                        && touching
-                        && (cf.norm_squared() > 0.0 || ct.norm_squared() > 0.0)
-                    {
-                        f = local_damping(f, *v, alpha);
-                        t = local_damping(t, *w, alpha);
-                    }
-                }
-                *f_out = f;
-                *t_out = t;
-                if !(f.is_finite() && t.is_finite()) {
-                    return (b, 0.0);
-                }
-                match kick {
-                    Some(h) => {
-                        half_kick(p, &rotation[b], f, t, h, v, w);
-                        (usize::MAX, v.norm_squared())
-                    }
-                    None => (usize::MAX, 0.0),
-                }
+                pass.finish(b, *cf, *ct, f_out, t_out, v, w)
             })
             .reduce(
                 || (usize::MAX, 0.0),
                 |a, b| (a.0.min(b.0), nan_max(a.1, b.1)),
             );
         self.profile.force_sum += t3.elapsed().as_secs_f64();
-        if bad != usize::MAX {
-            return Err(DemError::NonFiniteForce {
-                body: bad,
-                time: self.state.time,
-                step: self.state.step,
-            });
-        }
-        Ok(vmax2)
+        finish_check((bad, vmax2), &self.state)
     }
 
     /// Advances one time step.
@@ -2020,6 +2030,256 @@ impl World {
             touching(&self.state.wall_pairs),
         )
     }
+}
+
+/// What the closing per-body pass reads besides the body's own slots.
+struct BodyPass<'a> {
+    gravity: Vec3,
+    alpha: f64,
+    loads: &'a [Vec<PointLoad>],
+    first_start: &'a [u32],
+    second_start: &'a [u32],
+    wall_start: &'a [u32],
+    rotation: &'a [Mat3],
+    props: &'a [BodyProps],
+    hot: &'a [Hot],
+    /// Closing half kick `h` (s), none at preparation.
+    kick: Option<f64>,
+}
+
+impl BodyPass<'_> {
+    /// Total force and torque of body `b` from its contact sums `cf`, `ct` (gravity, point
+    /// loads, local damping of bodies in contact), stored in `f_out`, `t_out`, then the
+    /// closing half kick of `v`, `w`. Returns `(b, 0)` for a non-finite total, else
+    /// `(usize::MAX, |v|²)`.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn finish(
+        &self,
+        b: usize,
+        cf: Vec3,
+        ct: Vec3,
+        f_out: &mut Vec3,
+        t_out: &mut Vec3,
+        v: &mut Vec3,
+        w: &mut Vec3,
+    ) -> (usize, f64) {
+        let (mut f, mut t) = (cf, ct);
+        let (alpha, gravity) = (self.alpha, self.gravity);
+        let (fs, ss, ws) = (self.first_start, self.second_start, self.wall_start);
+        // only bodies in contact: free flight must not be slowed down
+        let listed = || fs[b] != fs[b + 1] || ss[b] != ss[b + 1] || ws[b] != ws[b + 1];
+        let k = &self.hot[b];
+        if k.plain_sphere {
+            // the general branch below for a free sphere, same arithmetic
+            f += gravity * k.mass;
+            if alpha > 0.0 && listed() && (cf.norm_squared() > 0.0 || ct.norm_squared() > 0.0) {
+                f = local_damping(f, *v, alpha);
+                t = local_damping(t, *w, alpha);
+            }
+            *f_out = f;
+            *t_out = t;
+            if !(f.is_finite() && t.is_finite()) {
+                return (b, 0.0);
+            }
+            return match self.kick {
+                Some(h) => {
+                    *v += f * (h * k.inv_mass);
+                    *w += t * (h * k.inv_inertia_max);
+                    (usize::MAX, v.norm_squared())
+                }
+                None => (usize::MAX, 0.0),
+            };
+        }
+        let p = &self.props[b];
+        if p.is_dynamic() {
+            f += gravity * p.mass;
+            for l in &self.loads[b] {
+                f += l.force;
+                t += self.rotation[b].mul_vec(l.point).cross(l.force);
+            }
+            if alpha > 0.0 && listed() && (cf.norm_squared() > 0.0 || ct.norm_squared() > 0.0) {
+                f = local_damping(f, *v, alpha);
+                t = local_damping(t, *w, alpha);
+            }
+        }
+        *f_out = f;
+        *t_out = t;
+        if !(f.is_finite() && t.is_finite()) {
+            return (b, 0.0);
+        }
+        match self.kick {
+            Some(h) => {
+                half_kick(p, &self.rotation[b], f, t, h, v, w);
+                (usize::MAX, v.norm_squared())
+            }
+            None => (usize::MAX, 0.0),
+        }
+    }
+}
+
+/// The per-pair lists of one force pass, cut together into ranges.
+struct Lists<'a> {
+    pairs: &'a mut [PairContact],
+    pair_out: &'a mut [PairOut],
+    apart_until: &'a mut [f64],
+    track: &'a mut [Track],
+    wall_pairs: &'a mut [PairContact],
+    wall_out: &'a mut [WallOut],
+}
+
+/// The per-body outputs of the ranged pass, cut together into ranges: contact sums, total
+/// force and torque, and the velocities after the closing kick.
+struct Sums<'a> {
+    contact_force: &'a mut [Vec3],
+    contact_torque: &'a mut [Vec3],
+    force: &'a mut [Vec3],
+    torque: &'a mut [Vec3],
+    velocity: &'a mut [Vec3],
+    angular_velocity: &'a mut [Vec3],
+}
+
+/// The parallel force pass over `split`'s body ranges (the order is explained in `split`):
+/// first the crossing pairs, in pieces of about equal count; then each range evaluates its
+/// own pairs and walls, scatters them, with the stored crossing results at their places, into
+/// the contact sums of its bodies, and closes its bodies (`BodyPass::finish`, the kicked
+/// velocities into `sums`). The sums are bit for bit the one-thread scatter's.
+fn ranged_pass(
+    ctx: &Ctx,
+    pass: &BodyPass,
+    split: &Split,
+    cross_out: &mut [PairOut],
+    l: Lists,
+    sums: Sums,
+) -> ((usize, f64), Vec<f64>) {
+    let cross = &split.cross;
+    if !cross.is_empty() {
+        let parts = (split.threads * 4).min(cross.len());
+        let slots: Vec<usize> = (0..=parts).map(|q| cross.len() * q / parts).collect();
+        let mut at: Vec<usize> = slots
+            .iter()
+            .map(|&s| cross.get(s).map_or(0, |c| c.0 as usize))
+            .collect();
+        at[0] = 0;
+        at[parts] = l.pairs.len();
+        pieces(&mut *l.pairs, &at)
+            .into_par_iter()
+            .zip(pieces(&mut *l.pair_out, &at))
+            .zip(pieces(&mut *l.apart_until, &at))
+            .zip(pieces(&mut *l.track, &at))
+            .zip(pieces(&mut *cross_out, &slots))
+            .enumerate()
+            .for_each(|(q, ((((pa, po), pu), pt), co))| {
+                for (&(k, _), o) in cross[slots[q]..slots[q + 1]].iter().zip(co) {
+                    let k = k as usize - at[q];
+                    *o = match ctx.pair(&mut pa[k], &mut pu[k], &mut pt[k]) {
+                        Some(r) => {
+                            po[k].force = r.force;
+                            r
+                        }
+                        None => PairOut::default(),
+                    };
+                }
+            });
+    }
+    let cross_out = &*cross_out;
+    let bodies = &split.body_start;
+    let at: Vec<usize> = bodies
+        .iter()
+        .map(|&m| pass.first_start[m] as usize)
+        .collect();
+    let walls: Vec<usize> = bodies
+        .iter()
+        .map(|&m| pass.wall_start[m] as usize)
+        .collect();
+    // the first crossing pair at or after each range's first pair
+    let slot: Vec<usize> = at
+        .iter()
+        .map(|&k| cross.partition_point(|c| (c.0 as usize) < k))
+        .collect();
+    let per_body = pieces(sums.contact_force, bodies)
+        .into_iter()
+        .zip(pieces(sums.contact_torque, bodies))
+        .zip(pieces(sums.force, bodies))
+        .zip(pieces(sums.torque, bodies))
+        .zip(pieces(sums.velocity, bodies))
+        .zip(pieces(sums.angular_velocity, bodies))
+        .collect::<Vec<_>>();
+    let ranges: Vec<_> = pieces(l.pairs, &at)
+        .into_par_iter()
+        .zip(pieces(l.pair_out, &at))
+        .zip(pieces(l.apart_until, &at))
+        .zip(pieces(l.track, &at))
+        .zip(pieces(l.wall_pairs, &walls))
+        .zip(pieces(l.wall_out, &walls))
+        .zip(per_body)
+        .enumerate()
+        .map(|(c, ((((((pa, po), pu), pt), wp), wo), body))| {
+            let t0 = Instant::now();
+            let (((((cf, ct), f_out), t_out), v_out), w_out) = body;
+            let m = bodies[c];
+            cf.fill(Vec3::ZERO);
+            ct.fill(Vec3::ZERO);
+            // crossing pairs with the second body here: smaller first bodies, so they come first
+            for &s in &split.incoming[split.incoming_start[c]..split.incoming_start[c + 1]] {
+                let j = cross[s as usize].1 as usize - m;
+                let o = &cross_out[s as usize];
+                cf[j] += o.force;
+                ct[j] += o.torque_j;
+            }
+            let (mut next, end) = (slot[c], slot[c + 1]);
+            for (k, (((p, out), until), tr)) in pa.iter_mut().zip(po).zip(pu).zip(pt).enumerate() {
+                let i = p.i as usize - m;
+                if next < end && cross[next].0 as usize == at[c] + k {
+                    // a crossing pair with the first body here: its second comes later
+                    let o = &cross_out[next];
+                    cf[i] -= o.force;
+                    ct[i] += o.torque_i;
+                    next += 1;
+                    continue;
+                }
+                if let Some(o) = ctx.pair(p, until, tr) {
+                    o.scatter(i, p.j as usize - m, cf, ct);
+                    out.force = o.force;
+                }
+            }
+            for (p, out) in wp.iter_mut().zip(wo) {
+                let b = p.i as usize - m;
+                let o = ctx.wall(p);
+                cf[b] += o.force;
+                ct[b] += o.torque;
+                out.force = o.force;
+            }
+            // every sum of this range is complete: close its bodies
+            let mut done = (usize::MAX, 0.0);
+            for (lb, (f, t)) in f_out.iter_mut().zip(t_out.iter_mut()).enumerate() {
+                let b = m + lb;
+                let (mut v, mut w) = (ctx.velocity[b], ctx.angular_velocity[b]);
+                let r = pass.finish(b, cf[lb], ct[lb], f, t, &mut v, &mut w);
+                v_out[lb] = v;
+                w_out[lb] = w;
+                done = (done.0.min(r.0), nan_max(done.1, r.1));
+            }
+            (done, t0.elapsed().as_secs_f64())
+        })
+        .collect::<Vec<_>>();
+    let done = ranges.iter().fold((usize::MAX, 0.0), |a, (b, _)| {
+        (a.0.min(b.0), nan_max(a.1, b.1))
+    });
+    (done, ranges.into_iter().map(|(_, t)| t).collect())
+}
+
+/// The result of a force pass: the largest squared speed, or the error of the first body
+/// (lowest id) whose total force or torque is not finite.
+fn finish_check((bad, vmax2): (usize, f64), state: &State) -> Result<f64, DemError> {
+    if bad != usize::MAX {
+        return Err(DemError::NonFiniteForce {
+            body: bad,
+            time: state.time,
+            step: state.step,
+        });
+    }
+    Ok(vmax2)
 }
 
 /// `max` that propagates NaN (a NaN anywhere must trip the stability checks).

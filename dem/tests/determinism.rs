@@ -90,3 +90,75 @@ fn plane_reuse_gives_the_same_state_byte_for_byte() {
     // 0.44 with the watched rivals and the one-sided band (0.29 before)
     assert!(share > 0.35, "reuse share {share}");
 }
+
+/// Both parallel force passes give the one-thread bits: the ranged pass (bodies numbered in
+/// space, few pairs crossing the ranges) and the buffered one (bodies at random, most pairs
+/// crossing), each for 1, 2, 3 and 4 threads.
+#[test]
+fn ranged_and_buffered_force_passes_give_the_one_thread_bits() {
+    let kind = ParticleKind::Polyhedron {
+        vertices: 12,
+        library: 4,
+    };
+    let pile = || scene(kind, 400);
+    let mut settled = pile();
+    // a pile in 0.34 s: ten times gravity while the stones fall, then the real one
+    settled.set_gravity(Vec3::new(0.0, 0.0, -98.1));
+    settled.run(14000).unwrap();
+    settled.set_gravity(Vec3::new(0.0, 0.0, -9.81));
+    settled.run(3000).unwrap();
+    let n = settled.body_count();
+    let positions: Vec<Vec3> = (0..n).map(|b| settled.position(b)).collect();
+    let morton = dem::spatial_order(&positions, 0.07);
+    let mut random: Vec<usize> = (0..n).collect();
+    let mut r = 0x2545_f491_4f6c_dd1du64;
+    for k in (1..n).rev() {
+        r ^= r << 13;
+        r ^= r >> 7;
+        r ^= r << 17;
+        random.swap(k, (r % (k as u64 + 1)) as usize);
+    }
+    for (name, order) in [("morton", &morton), ("random", &random)] {
+        let mut runs = Vec::new();
+        for threads in 1..=4 {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let mut w = pile();
+            w.restore(settled.clone_state()).unwrap();
+            w.renumber(order).unwrap();
+            let (bytes, profile) = pool.install(|| {
+                w.reset_profile();
+                w.run(1000).unwrap();
+                (postcard::to_allocvec(w.state()).unwrap(), *w.profile())
+            });
+            let (_, touching, _, _) = w.contact_counts();
+            assert!(
+                touching > 100,
+                "{name}: the pile must be in contact ({touching})"
+            );
+            if threads == 1 {
+                assert_eq!(profile.ranged_passes + profile.buffered_passes, 0);
+            } else if name == "morton" {
+                assert_eq!(
+                    profile.ranged_passes, 1000,
+                    "{name}, {threads} threads: {profile:?}"
+                );
+            } else {
+                assert_eq!(
+                    profile.buffered_passes, 1000,
+                    "{name}, {threads} threads: {profile:?}"
+                );
+            }
+            runs.push(bytes);
+        }
+        for (t, bytes) in runs.iter().enumerate().skip(1) {
+            assert!(
+                bytes == &runs[0],
+                "{name}: {} threads differ from one",
+                t + 1
+            );
+        }
+    }
+}
