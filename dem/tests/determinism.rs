@@ -111,12 +111,9 @@ fn ranged_and_buffered_force_passes_give_the_one_thread_bits() {
     let positions: Vec<Vec3> = (0..n).map(|b| settled.position(b)).collect();
     let morton = dem::spatial_order(&positions, 0.07);
     let mut random: Vec<usize> = (0..n).collect();
-    let mut r = 0x2545_f491_4f6c_dd1du64;
+    let mut rng = dem::Rng::new(11);
     for k in (1..n).rev() {
-        r ^= r << 13;
-        r ^= r >> 7;
-        r ^= r << 17;
-        random.swap(k, (r % (k as u64 + 1)) as usize);
+        random.swap(k, (rng.next_u64() % (k as u64 + 1)) as usize);
     }
     for (name, order) in [("morton", &morton), ("random", &random)] {
         let mut runs = Vec::new();
