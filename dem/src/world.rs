@@ -2227,22 +2227,37 @@ fn ranged_pass(
                 cf[j] += o.force;
                 ct[j] += o.torque_j;
             }
-            let (mut next, end) = (slot[c], slot[c + 1]);
-            for (k, (((p, out), until), tr)) in pa.iter_mut().zip(po).zip(pu).zip(pt).enumerate() {
-                let i = p.i as usize - m;
-                if next < end && cross[next].0 as usize == at[c] + k {
-                    // a crossing pair with the first body here: its second comes later
-                    let o = &cross_out[next];
-                    cf[i] -= o.force;
-                    ct[i] += o.torque_i;
-                    next += 1;
-                    continue;
-                }
-                if let Some(o) = ctx.pair(p, until, tr) {
-                    o.scatter(i, p.j as usize - m, cf, ct);
-                    out.force = o.force;
-                }
+            // own pairs in list order, in runs between the crossing pairs with the first body
+            // here (their second bodies come later)
+            let mut from = 0;
+            let outgoing = slot[c]..slot[c + 1];
+            for (&(k, _), o) in cross[outgoing.clone()].iter().zip(&cross_out[outgoing]) {
+                let k = k as usize - at[c];
+                own_pairs(
+                    ctx,
+                    m,
+                    &mut pa[from..k],
+                    &mut po[from..k],
+                    &mut pu[from..k],
+                    &mut pt[from..k],
+                    cf,
+                    ct,
+                );
+                let i = pa[k].i as usize - m;
+                cf[i] -= o.force;
+                ct[i] += o.torque_i;
+                from = k + 1;
             }
+            own_pairs(
+                ctx,
+                m,
+                &mut pa[from..],
+                &mut po[from..],
+                &mut pu[from..],
+                &mut pt[from..],
+                cf,
+                ct,
+            );
             for (p, out) in wp.iter_mut().zip(wo) {
                 let b = p.i as usize - m;
                 let o = ctx.wall(p);
@@ -2267,6 +2282,28 @@ fn ranged_pass(
         (a.0.min(b.0), nan_max(a.1, b.1))
     });
     (done, ranges.into_iter().map(|(_, t)| t).collect())
+}
+
+/// Pairs whose bodies both lie in the range starting at body `m`: evaluated and scattered
+/// into its contact sums `cf`, `ct`, in list order.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn own_pairs(
+    ctx: &Ctx,
+    m: usize,
+    pairs: &mut [PairContact],
+    out: &mut [PairOut],
+    apart_until: &mut [f64],
+    track: &mut [Track],
+    cf: &mut [Vec3],
+    ct: &mut [Vec3],
+) {
+    for (((p, out), until), tr) in pairs.iter_mut().zip(out).zip(apart_until).zip(track) {
+        if let Some(o) = ctx.pair(p, until, tr) {
+            o.scatter(p.i as usize - m, p.j as usize - m, cf, ct);
+            out.force = o.force;
+        }
+    }
 }
 
 /// The result of a force pass: the largest squared speed, or the error of the first body
