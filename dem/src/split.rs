@@ -267,6 +267,43 @@ mod tests {
     }
 
     #[test]
+    fn a_slower_range_gives_up_bodies_and_an_even_one_keeps_them() {
+        // a chain of 100 bodies: pairs (b, b + 1)
+        let pairs: Vec<(u32, u32)> = (0..99).map(|b| (b, b + 1)).collect();
+        let (mut firsts, mut seconds) = ([0u32; 100], [0u32; 100]);
+        for &(i, j) in &pairs {
+            firsts[i as usize] += 1;
+            seconds[j as usize] += 1;
+        }
+        let (first, second, wall) = (prefix(&firsts), prefix(&seconds), prefix(&[0; 100]));
+        let starts = Starts {
+            first: &first,
+            second: &second,
+            wall: &wall,
+        };
+        let mut s = Split::build(2, 2, starts, pairs.iter().copied());
+        assert_eq!(s.body_start, vec![0, 50, 100]);
+        assert_eq!(s.cross, vec![(49, 50)]);
+        for _ in 0..OBSERVE {
+            s.observe(&[1.0, 1.02], starts, pairs.iter().copied());
+        }
+        assert_eq!(
+            s.body_start,
+            vec![0, 50, 100],
+            "within the tolerated imbalance"
+        );
+        for _ in 0..OBSERVE {
+            s.observe(&[3.0, 1.0], starts, pairs.iter().copied());
+        }
+        // Seven smoothed passes later the first range's time is 3 − 2 · 0.75⁷ = 2.73 against
+        // 1.00: equal halves of the estimated 3.73 cut at 1.87 / (2.73 / 50) = 34 bodies.
+        let m = s.body_start[1];
+        assert!((33..=35).contains(&m), "cut at {m}");
+        assert_eq!(s.cross, vec![(m as u32 - 1, m as u32)]);
+        assert_eq!(s.incoming, vec![0]);
+    }
+
+    #[test]
     fn pieces_cover_the_slice_in_order() {
         let mut v: Vec<u32> = (0..10).collect();
         let p = pieces(&mut v, &[0, 3, 3, 10]);
