@@ -93,7 +93,7 @@ fn plane_reuse_gives_the_same_state_byte_for_byte() {
 
 /// Both parallel force passes give the one-thread bits: the ranged pass (bodies numbered in
 /// space, few pairs crossing the ranges) and the buffered one (bodies at random, most pairs
-/// crossing), each for 1, 2, 3 and 4 threads.
+/// crossing), each for 1, 2, 3 and 4 threads, and for one world run in turn on each.
 #[test]
 fn ranged_and_buffered_force_passes_give_the_one_thread_bits() {
     let kind = ParticleKind::Polyhedron {
@@ -157,5 +157,21 @@ fn ranged_and_buffered_force_passes_give_the_one_thread_bits() {
                 t + 1
             );
         }
+        // one world handed from pool to pool (its ranges are cut again for each thread count)
+        let mut w = pile();
+        w.restore(settled.clone_state()).unwrap();
+        w.renumber(order).unwrap();
+        for threads in [2, 1, 3, 4] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| w.run(250).unwrap());
+        }
+        let bytes = postcard::to_allocvec(w.state()).unwrap();
+        assert!(
+            bytes == runs[0],
+            "{name}: 2, 1, 3, 4 threads in turn differ from one"
+        );
     }
 }
