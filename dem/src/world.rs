@@ -1803,7 +1803,8 @@ impl World {
     /// Advances `n` steps. The loop runs inside one rayon scope so that the parallel stages of
     /// small worlds do not pay a thread hand-over per stage.
     pub fn run(&mut self, n: u64) -> Result<(), DemError> {
-        rayon::scope(|_| {
+        rayon::scope(|s| {
+            let _awake = (n >= KEEP_AWAKE_STEPS).then(|| KeepAwake::spawn(s));
             for _ in 0..n {
                 self.step_inner()?;
             }
@@ -2115,6 +2116,51 @@ impl BodyPass<'_> {
             }
             None => (usize::MAX, 0.0),
         }
+    }
+}
+
+/// Runs of at least this many steps keep the pool's other threads awake (`KeepAwake`).
+const KEEP_AWAKE_STEPS: u64 = 8;
+
+/// Keeps the other threads of the pool looking for work while a run lasts, instead of
+/// sleeping between the parallel stages of a step (as MPI ranks poll): a sleeping thread must
+/// be woken for each stage, and on a virtual machine whose idle vCPU has halted that wake-up
+/// can outlast the stage, which the calling thread then does alone. A polling thread that
+/// finds no work yields its core to any other runnable thread. Only while the pool has no more
+/// threads than the machine has cores. Which thread does what changes no bit.
+struct KeepAwake(std::sync::Arc<std::sync::atomic::AtomicBool>);
+
+impl KeepAwake {
+    /// Sets the other threads of the pool of scope `s` polling until the guard is dropped.
+    fn spawn<'s>(s: &rayon::Scope<'s>) -> Option<KeepAwake> {
+        let threads = rayon::current_num_threads();
+        let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+        let me = rayon::current_thread_index()?;
+        if threads < 2 || threads > cores {
+            return None;
+        }
+        let done = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let flag = done.clone();
+        s.spawn_broadcast(move |_, ctx| {
+            // the calling thread's own copy returns at once: it is the one that ends the run
+            if ctx.index() == me {
+                return;
+            }
+            while !flag.load(std::sync::atomic::Ordering::Acquire) {
+                if rayon::yield_now() != Some(rayon::Yield::Executed) {
+                    // nothing to steal: let any other thread of this core run (another unit
+                    // of the co-simulation, say); with none, the core stays awake
+                    std::thread::yield_now();
+                }
+            }
+        });
+        Some(KeepAwake(done))
+    }
+}
+
+impl Drop for KeepAwake {
+    fn drop(&mut self) {
+        self.0.store(true, std::sync::atomic::Ordering::Release);
     }
 }
 
