@@ -57,8 +57,11 @@ impl Starts<'_> {
     }
 }
 
-/// Passes between two looks at the balance of the ranges.
-const OBSERVE: u32 = 8;
+/// Passes between two looks at the balance of the ranges (a re-cut costs about a quarter of a
+/// sphere step on the 10k pile; looking every 8 passes, host noise alone re-cut every 23).
+const OBSERVE: u32 = 32;
+/// Weight of the newest pass in the smoothed range times.
+const SMOOTHING: f64 = 0.125;
 /// Imbalance (slowest range over the mean) above which the ranges are cut again.
 const IMBALANCE: f64 = 1.05;
 
@@ -106,7 +109,11 @@ impl Split {
         ij: impl Iterator<Item = (u32, u32)>,
     ) -> Split {
         let ranges = body_start.len() - 1;
-        let range_of = |b: usize| body_start.partition_point(|&m| m <= b) - 1;
+        let mut range = vec![0u32; body_start[ranges]];
+        for c in 0..ranges {
+            range[body_start[c]..body_start[c + 1]].fill(c as u32);
+        }
+        let range_of = |b: usize| range[b] as usize;
         let mut cross = Vec::new();
         let mut incoming_start = vec![0usize; ranges + 1];
         for (k, (i, j)) in ij.enumerate() {
@@ -151,7 +158,7 @@ impl Split {
             *b = if self.observed == 0 {
                 t
             } else {
-                0.75 * *b + 0.25 * t
+                (1.0 - SMOOTHING) * *b + SMOOTHING * t
             };
         }
         self.observed += 1;
@@ -295,10 +302,10 @@ mod tests {
         for _ in 0..OBSERVE {
             s.observe(&[3.0, 1.0], starts, pairs.iter().copied());
         }
-        // Seven smoothed passes later the first range's time is 3 − 2 · 0.75⁷ = 2.73 against
-        // 1.00: equal halves of the estimated 3.73 cut at 1.87 / (2.73 / 50) = 34 bodies.
+        // 31 smoothed passes later the first range's time is 3 − 2 · 0.875³¹ = 2.98 against
+        // 1.00: equal halves of the estimated 3.98 cut at 1.99 / (2.98 / 50) = 33 bodies.
         let m = s.body_start[1];
-        assert!((33..=35).contains(&m), "cut at {m}");
+        assert!((32..=34).contains(&m), "cut at {m}");
         assert_eq!(s.cross, vec![(m as u32 - 1, m as u32)]);
         assert_eq!(s.incoming, vec![0]);
     }
