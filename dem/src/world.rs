@@ -2127,7 +2127,9 @@ const KEEP_AWAKE_STEPS: u64 = 8;
 /// be woken for each stage, and on a virtual machine whose idle vCPU has halted that wake-up
 /// can outlast the stage, which the calling thread then does alone. A polling thread that
 /// finds no work yields its core to any other runnable thread. Only while the pool has no more
-/// threads than the machine has cores. Which thread does what changes no bit.
+/// threads than the machine has cores. Which thread does what changes no bit. Two runs in one
+/// pool at the same time (two worlds stepped concurrently) may wait on each other: a polling
+/// thread can take up the other run's work and hold it until this run ends.
 struct KeepAwake(std::sync::Arc<std::sync::atomic::AtomicBool>);
 
 impl KeepAwake {
