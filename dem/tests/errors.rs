@@ -176,3 +176,69 @@ fn kinetic_energy_blow_up_stops_with_a_diagnostic() {
         other => panic!("{other}"),
     }
 }
+
+/// The parallel force passes report a non-finite force as the serial one does, naming the
+/// body: the ranged pass (a lattice numbered row by row, few pairs crossing the ranges) and the
+/// buffered one (the same lattice numbered at random).
+#[test]
+fn non_finite_force_names_the_body_on_both_parallel_paths() {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    for shuffled in [false, true] {
+        let mut w = world();
+        w.add_wall(Wall::new(Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0)))
+            .unwrap();
+        let r = 0.02;
+        let s = w.add_shape(Shape::sphere(r));
+        // 20 × 20 × 4 spheres resting on each other and on the floor
+        for k in 0..4 {
+            for j in 0..20 {
+                for i in 0..20 {
+                    let x =
+                        Vec3::new(i as f64, j as f64, k as f64) * (2.0 * r) + Vec3::new(r, r, r);
+                    w.add_body(BodySpec::new(s, x)).unwrap();
+                }
+            }
+        }
+        if shuffled {
+            let n = w.body_count();
+            let mut order: Vec<usize> = (0..n).collect();
+            let mut rng = dem::Rng::new(5);
+            for k in (1..n).rev() {
+                order.swap(k, (rng.next_u64() % (k as u64 + 1)) as usize);
+            }
+            w.renumber(&order).unwrap();
+        }
+        pool.install(|| w.run(20)).unwrap();
+        let p = *w.profile();
+        if shuffled {
+            assert!(p.buffered_passes > 0 && p.ranged_passes == 0, "{p:?}");
+        } else {
+            assert!(p.ranged_passes > 0 && p.buffered_passes == 0, "{p:?}");
+        }
+        w.set_point_loads(
+            777,
+            &[PointLoad {
+                point: Vec3::ZERO,
+                force: Vec3::new(0.0, f64::NAN, 0.0),
+            }],
+        )
+        .unwrap();
+        let e = pool.install(|| w.run(20)).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                DemError::NonFiniteForce {
+                    body: 777,
+                    step: 21,
+                    ..
+                }
+            ),
+            "shuffled {shuffled}: {e}"
+        );
+        // the steps before stay: the state is that of step 20 plus the failed kick–drift
+        assert_eq!(w.state().step, 21);
+    }
+}
