@@ -30,8 +30,8 @@ use std::time::Instant;
 /// Smallest chunk of bodies or pairs handed to one rayon task.
 const PAR_MIN_LEN: usize = 512;
 
-/// Body ranges per thread in the parallel force pass (see `split`). One: more cost more in
-/// crossing pairs than they give in balance (2 per thread: 3–8 % slower on the 10k piles).
+/// Body ranges per thread in the parallel force pass (see `split`). More would balance better
+/// but cross more pairs: two per thread were 3–8 % slower on the 10k piles.
 const RANGES_PER_THREAD: usize = 1;
 
 /// Largest share of listed pairs crossing the ranges for which the ranged force pass is
@@ -2202,24 +2202,25 @@ fn ranged_pass(
 ) -> ((usize, f64), Vec<f64>) {
     let cross = &split.cross;
     if !cross.is_empty() {
+        // pieces of equal crossing count: piece q holds crossing pairs slots[q]..slots[q + 1],
+        // which lie in the listed pairs from[q]..from[q + 1]
         let parts = (split.threads * 4).min(cross.len());
         let slots: Vec<usize> = (0..=parts).map(|q| cross.len() * q / parts).collect();
-        let mut at: Vec<usize> = slots
+        let mut from: Vec<usize> = slots
             .iter()
-            .map(|&s| cross.get(s).map_or(0, |c| c.0 as usize))
+            .map(|&s| cross.get(s).map_or(l.pairs.len(), |c| c.0 as usize))
             .collect();
-        at[0] = 0;
-        at[parts] = l.pairs.len();
-        pieces(&mut *l.pairs, &at)
+        from[0] = 0;
+        pieces(&mut *l.pairs, &from)
             .into_par_iter()
-            .zip(pieces(&mut *l.pair_out, &at))
-            .zip(pieces(&mut *l.apart_until, &at))
-            .zip(pieces(&mut *l.track, &at))
+            .zip(pieces(&mut *l.pair_out, &from))
+            .zip(pieces(&mut *l.apart_until, &from))
+            .zip(pieces(&mut *l.track, &from))
             .zip(pieces(&mut *cross_out, &slots))
             .enumerate()
             .for_each(|(q, ((((pa, po), pu), pt), co))| {
                 for (&(k, _), o) in cross[slots[q]..slots[q + 1]].iter().zip(co) {
-                    let k = k as usize - at[q];
+                    let k = k as usize - from[q];
                     *o = match ctx.pair(&mut pa[k], &mut pu[k], &mut pt[k]) {
                         Some(r) => {
                             po[k].force = r.force;

@@ -1437,13 +1437,19 @@ fn segment_midpoint(p0: Vec3, p1: Vec3, q0: Vec3, q1: Vec3) -> Vec3 {
     ((p0 + d1 * s) + (q0 + d2 * t)) * 0.5
 }
 
+/// Ratio of the best face overlap to an edge contact's overlap from which the face no longer
+/// blends into the contact point (`blend_weight` is 1 from here on).
+pub(super) const BLEND_END: f64 = 2.0;
+/// Ratio below which an edge contact's point is the face patch's alone.
+const BLEND_START: f64 = 1.2;
+
 /// Weight of the edge point in an edge contact's point, from the best face overlap: an edge
 /// lying on a face ties with that face, so the point blends towards the face patch while the
-/// face overlap is within a factor 2 of the edge overlap (continuous; 1 = no blend).
+/// face overlap is within a factor `BLEND_END` of the edge overlap (continuous; 1 = no blend).
 #[inline]
 fn blend_weight(face_overlap: f64, overlap: f64) -> f64 {
     let ratio = face_overlap / overlap;
-    let t = ((ratio - 1.2) / 0.8).clamp(0.0, 1.0);
+    let t = ((ratio - BLEND_START) / (BLEND_END - BLEND_START)).clamp(0.0, 1.0);
     t * t * (3.0 - 2.0 * t)
 }
 

@@ -541,15 +541,15 @@ pub(super) fn budget(
         (SAFETY, turn)
     };
     // an edge contact: no blend with a face patch, every offered face's overlap stays above
-    // twice the edge overlap
+    // `BLEND_END` times the edge overlap
     let edges = matches!(feature, Feature::Edges(..));
-    let rate_blend = rate_face + 2.0 * rate_f;
+    let rate_blend = rate_face + BLEND_END * rate_f;
     // an offered face with overlap `d` (changing by `rate` per metre, plus the feature's
     // rate): false when it blends now (the reuse does not compute a blended point)
     let offered_face = |own: &mut Budget, d: f64, rate: f64| {
         own.take(d - best.overlap, rate + rate_f);
         if edges {
-            let margin = d - 2.0 * best.overlap - 1e-9 * best.overlap;
+            let margin = d - BLEND_END * best.overlap - 1e-9 * best.overlap;
             if !(margin > 0.0) {
                 return false;
             }
