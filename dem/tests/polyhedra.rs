@@ -164,8 +164,9 @@ fn block_on_incline_slips_only_when_tan_theta_exceeds_mu() {
     assert!((a - a_ref).abs() / a_ref < 1e-3);
 }
 
-/// Tumbling block on a fixed box floor (polyhedron–polyhedron) in two frames.
-fn tumbling(rot: Quat, shift: Vec3) -> Vec<(Vec3, Quat)> {
+/// Tumbling block on a fixed box floor (polyhedron–polyhedron) in a frame rotated by `rot` and
+/// shifted by `shift`; `nudge` moves the block's start along x by a rounding-sized distance (m).
+fn tumbling(rot: Quat, shift: Vec3, nudge: f64) -> Vec<(Vec3, Quat)> {
     let mut w = world(0.5, 0.2, rot.rotate(Vec3::new(0.0, 0.0, -G)));
     let floor = w.add_shape(Shape::Polyhedron(Box::new(
         ConvexPolyhedron::cuboid(Vec3::new(0.5, 0.5, 0.05)).unwrap(),
@@ -180,7 +181,7 @@ fn tumbling(rot: Quat, shift: Vec3) -> Vec<(Vec3, Quat)> {
     let q0 = Quat::from_axis_angle(Vec3::new(0.3, 1.0, 0.2), 0.8);
     let b = w
         .add_body(
-            BodySpec::new(s, shift + rot.rotate(Vec3::new(0.01, -0.02, 0.08)))
+            BodySpec::new(s, shift + rot.rotate(Vec3::new(0.01 + nudge, -0.02, 0.08)))
                 .orientation(rot.mul(q0))
                 .velocity(rot.rotate(Vec3::new(0.3, 0.1, -0.2)))
                 .angular_velocity(rot.rotate(Vec3::new(2.0, -5.0, 1.0))),
@@ -194,22 +195,37 @@ fn tumbling(rot: Quat, shift: Vec3) -> Vec<(Vec3, Quat)> {
     out
 }
 
+/// The same scene rotated and translated gives the same motion, as far as the motion resolves
+/// it. The tumbling block's impacts amplify rounding: a start moved by 1e-15 m (one rounding of a
+/// coordinate of the shifted frame, |x| ≈ 4 m) ends about 1e-9 m away after 0.2 s, and a
+/// rounding changed anywhere in the contact point (`acc / w` for `acc * (1 / w)`) moves the
+/// frame difference by as much. So the bound at each sample is that sensitivity, measured here,
+/// times 100, plus 1e-12 m for the roundings of the other frame summed over the steps. A term
+/// that depends on the frame shows at the first samples, where the sensitivity is 1e-15 m and
+/// the bound 1e-12 m.
 #[test]
 fn rotated_and_translated_scene_gives_the_same_motion() {
-    let a = tumbling(Quat::IDENTITY, Vec3::ZERO);
+    let a = tumbling(Quat::IDENTITY, Vec3::ZERO, 0.0);
+    let nudged = tumbling(Quat::IDENTITY, Vec3::ZERO, 1e-15);
     let rot = Quat::from_axis_angle(Vec3::new(-0.4, 0.7, 0.2), 1.1);
     let shift = Vec3::new(3.0, -2.0, 1.5);
-    let b = tumbling(rot, shift);
+    let b = tumbling(rot, shift, 0.0);
     let moved = (a.last().unwrap().0 - a[0].0).norm();
     assert!(moved > 0.01, "the block must actually move ({moved})");
-    let mut worst: f64 = 0.0;
-    for ((xa, qa), (xb, qb)) in a.iter().zip(&b) {
+    for (k, (((xa, qa), (xb, qb)), (xn, _))) in a.iter().zip(&b).zip(&nudged).enumerate() {
         let d = (rot.rotate(*xa) + shift - *xb).norm();
-        worst = worst.max(d);
+        let sensitivity = (*xn - *xa).norm();
+        println!("sample {k}: frame difference {d:.3e} m, nudged start {sensitivity:.3e} m");
+        assert!(
+            sensitivity < 1e-8,
+            "the motion must resolve 1e-8 m ({sensitivity})"
+        );
+        assert!(
+            d < 100.0 * sensitivity + 1e-12,
+            "sample {k}: frame difference {d:e} m against a sensitivity of {sensitivity:e} m"
+        );
         let qa2 = rot.mul(*qa);
         let dot = (qa2.w * qb.w + qa2.x * qb.x + qa2.y * qb.y + qa2.z * qb.z).abs();
         assert!(1.0 - dot < 1e-10);
     }
-    println!("frame invariance: worst position difference {worst:.3e} m over 0.2 s");
-    assert!(worst < 1e-9);
 }

@@ -360,6 +360,13 @@ pub const LOCAL_SEARCH_EPS: f64 = 0.02;
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Topology {
     face_mask: Vec<u64>,
+    /// Per face: an orthonormal in-plane basis `(u, v)` (local frame), the frame the contact
+    /// patch is clipped in.
+    face_basis: Vec<[Vec3; 2]>,
+    /// Per face-loop entry (the edge from loop vertex k to k + 1, indexed like the face's
+    /// vertices): its outward in-plane normal in the face basis and its offset, `[s_u, s_v, o]`;
+    /// the face is `s_u x + s_v y ≤ o` (unit scale, origin at the centroid).
+    clip_lines: Vec<[f64; 3]>,
     /// Per vertex, the set of its edges.
     vertex_edges: Vec<EdgeSet>,
     inradius: f64,
@@ -434,8 +441,25 @@ impl Topology {
                 }
             })
             .collect();
+        let mut face_basis = Vec::with_capacity(poly.faces.len());
+        let mut clip_lines = vec![[0.0; 3]; poly.face_vertices.len()];
+        for (f, face) in poly.faces.iter().enumerate() {
+            let lp = poly.face_loop(f);
+            let n = face.normal;
+            let vertex = |k: usize| poly.vertices[lp[k % lp.len()] as usize];
+            let u = (vertex(1) - vertex(0)).normalized();
+            let v = n.cross(u);
+            face_basis.push([u, v]);
+            for k in 0..lp.len() {
+                let (a, b) = (vertex(k), vertex(k + 1));
+                let s = (b - a).cross(n);
+                clip_lines[face.start as usize + k] = [s.dot(u), s.dot(v), s.dot(a)];
+            }
+        }
         Topology {
             face_mask,
+            face_basis,
+            clip_lines,
             vertex_edges,
             inradius,
             arc_scale,
@@ -789,7 +813,9 @@ pub fn polyhedron_polyhedron_tracked(
     };
     track.moved = [base[0] + steps[0], base[1] + steps[1]];
     if track.moved[track.frame as usize] < track.until && steps[2] < track.turn_until {
-        if let Some(g) = reuse::reevaluate(a, pa, b, pb, cache, track.incident, &track.rivals) {
+        if let Some(g) =
+            reuse::reevaluate(a, ta, pa, b, tb, pb, cache, track.incident, &track.rivals)
+        {
             track.reused += 1;
             return Ok(g);
         }
@@ -905,7 +931,7 @@ fn common_plane<const TRACK: bool>(
         return Err(-best.overlap);
     }
     cache.touching = true;
-    let (point, patch) = contact_point(a, pa, b, pb, &best);
+    let (point, patch) = contact_point(a, ta, pa, b, tb, pb, &best);
     Ok(on_common_plane(a, pa, &best, point, patch))
 }
 
@@ -1281,43 +1307,55 @@ const CLIP_CAP: usize = 2 * MAX_FACE_VERTICES;
 /// Clipping buffer: `CLIP_CAP` points and one spare slot for the writes that are not kept.
 type ClipBuf = Buf<Vec3, { CLIP_CAP + 1 }>;
 
-/// Sutherland–Hodgman clip of the polygon `src` by the half-space `s·p ≤ off` into `dst`.
-/// Every candidate point is written and only the kept ones are counted, so the loop has no
-/// data-dependent branch (the kept points are those of the branching form).
-fn clip(src: &ClipBuf, dst: &mut ClipBuf, s: Vec3, off: f64) {
-    dst.clear();
+/// Sutherland–Hodgman clip of the polygon `src` (points `(x, y, depth)` in a face's frame) by
+/// the half-plane `s_u x + s_v y ≤ off` into `dst`; the depth is carried along (it is affine).
+/// Returns false, leaving `dst` alone, when every point is inside: the clip would copy `src`.
+/// Every candidate point is written and only the kept ones are counted, so the clip loop has
+/// no data-dependent branch (the kept points are those of the branching form).
+fn clip(src: &ClipBuf, dst: &mut ClipBuf, [su, sv]: [f64; 2], off: f64) -> bool {
     let src = src.as_slice();
-    let Some(&first) = src.first() else {
-        return;
-    };
-    // each point's distance once: the end of one edge is the start of the next
-    let d_first = s.dot(first) - off;
-    let (mut p, mut dp) = (first, d_first);
+    let mut d: Buf<f64, { CLIP_CAP + 1 }> = Buf::new();
+    d.fill(src.len(), |k| su * src[k].x + sv * src[k].y - off);
+    let d = d.as_slice();
+    // (one branch for the whole polygon; a NaN distance clips, as the loop would treat it)
+    if !d.iter().fold(false, |out, &x| out | !(x <= 0.0)) {
+        return false;
+    }
+    dst.clear();
     for k in 0..src.len() {
-        let (q, dq) = match src.get(k + 1) {
-            Some(&q) => (q, s.dot(q) - off),
-            None => (first, d_first),
-        };
+        let l = if k + 1 == src.len() { 0 } else { k + 1 };
+        let (p, dp, q, dq) = (src[k], d[k], src[l], d[l]);
         dst.push_or_hold(p, dp <= 0.0);
         let crosses = ((dp < 0.0) & (dq > 0.0)) | ((dp > 0.0) & (dq < 0.0));
         let t = dp / (dp - dq);
         dst.push_or_hold(p + (q - p) * t, crosses);
-        (p, dp) = (q, dq);
     }
+    true
 }
 
-/// Depth-weighted centroid of the incident face of `inc` clipped by face `rf` of `refp`.
-/// `nref` is the reference face normal (world) pointing towards the incident body.
+/// Depth-weighted centroid of the incident face of `inc` clipped by face `rf` of `refp`, and
+/// the patch's second moment about it. `nref` is the reference face normal (world) pointing
+/// towards the incident body; `tr` the reference shape's topology.
 #[allow(clippy::too_many_arguments)]
 fn face_contact_point(
     refp: &ConvexPolyhedron,
+    tr: &Topology,
     pr: &Pose,
     rf: usize,
     nref: Vec3,
     inc: &ConvexPolyhedron,
     pi: &Pose,
 ) -> (Vec3, Mat3) {
-    face_contact_point_on(refp, pr, rf, nref, inc, pi, incident_face(inc, pi, nref))
+    face_contact_point_on(
+        refp,
+        tr,
+        pr,
+        rf,
+        nref,
+        inc,
+        pi,
+        incident_face(inc, pi, nref),
+    )
 }
 
 /// Incident face of `inc` for a reference normal `nref` (world): the face most anti-parallel
@@ -1337,10 +1375,14 @@ fn incident_face(inc: &ConvexPolyhedron, pi: &Pose, nref: Vec3) -> usize {
     g_best
 }
 
-/// `face_contact_point` with the incident face `g_best` given.
+/// `face_contact_point` with the incident face `g_best` given. The incident face is clipped in
+/// the reference face's frame: in-plane coordinates from its basis and the depth below it, so
+/// the face's edges are fixed lines of the shape (`Topology::clip_lines`) and the moments are
+/// two-dimensional.
 #[allow(clippy::too_many_arguments)]
 fn face_contact_point_on(
     refp: &ConvexPolyhedron,
+    tr: &Topology,
     pr: &Pose,
     rf: usize,
     nref: Vec3,
@@ -1348,53 +1390,60 @@ fn face_contact_point_on(
     pi: &Pose,
     g_best: usize,
 ) -> (Vec3, Mat3) {
+    let face = &refp.faces[rf];
+    let [ul, vl] = tr.face_basis[rf];
+    let (u, v) = (pr.r.mul_vec(ul), pr.r.mul_vec(vl));
+    // height of the face plane above the reference centroid along `nref`
+    let top = pr.s * face.offset;
     let lp = inc.face_loop(g_best);
     let mut buf_a = ClipBuf::new();
-    buf_a.fill(lp.len(), |k| pi.to_world(inc.vertices[lp[k] as usize]));
+    buf_a.fill(lp.len(), |k| {
+        let q = pi.to_world(inc.vertices[lp[k] as usize]) - pr.x;
+        Vec3::new(u.dot(q), v.dot(q), top - nref.dot(q))
+    });
     let mut buf_b = ClipBuf::new();
-    let rl = refp.face_loop(rf);
-    let plane = nref.dot(pr.x) + pr.s * refp.faces[rf].offset;
+    let lines = &tr.clip_lines[face.start as usize..(face.start + face.len) as usize];
     let mut in_a = true;
-    let mut a = pr.to_world(refp.vertices[rl[0] as usize]);
-    for k in 0..rl.len() {
-        let b = pr.to_world(refp.vertices[rl[if k + 1 == rl.len() { 0 } else { k + 1 }] as usize]);
-        let s = (b - a).cross(nref);
-        let n = if in_a {
-            clip(&buf_a, &mut buf_b, s, s.dot(a));
-            buf_b.len()
+    for &[su, sv, o] in lines {
+        let (src, dst) = if in_a {
+            (&buf_a, &mut buf_b)
         } else {
-            clip(&buf_b, &mut buf_a, s, s.dot(a));
-            buf_a.len()
+            (&buf_b, &mut buf_a)
         };
-        in_a = !in_a;
-        a = b;
-        if n == 0 {
-            break;
+        if clip(src, dst, [su, sv], pr.s * o) {
+            in_a = !in_a;
+            if dst.len() == 0 {
+                break;
+            }
         }
     }
     let poly = (if in_a { &buf_a } else { &buf_b }).as_slice();
-    let mut wsum = 0.0;
-    let mut acc = Vec3::ZERO;
+    let (mut wsum, mut cx, mut cy) = (0.0, 0.0, 0.0);
     // weights max(depth, 0) without a branch: a zero weight adds +0 (or −0) to sums that
     // start at +0, which leaves them unchanged
     for p in poly {
-        let depth = plane - nref.dot(*p);
-        let w = if depth > 0.0 { depth } else { 0.0 };
+        let w = if p.z > 0.0 { p.z } else { 0.0 };
         wsum += w;
-        acc += *p * w;
+        cx += p.x * w;
+        cy += p.y * w;
     }
     if wsum > 0.0 {
-        let c = acc * (1.0 / wsum);
-        let mut m2 = Mat3::ZERO;
-        // the same zero weights: a point above the plane adds a zero matrix
+        let inv = 1.0 / wsum;
+        let (cx, cy) = (cx * inv, cy * inv);
+        // the same zero weights: a point above the plane adds nothing
+        let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
         for p in poly {
-            let depth = plane - nref.dot(*p);
-            let w = if depth > 0.0 { depth } else { 0.0 };
-            let d = *p - c;
-            let d = d - nref * d.dot(nref);
-            m2 = m2.add(&Mat3::outer(d, d).scale(w));
+            let w = if p.z > 0.0 { p.z } else { 0.0 };
+            let (dx, dy) = (p.x - cx, p.y - cy);
+            sxx += w * dx * dx;
+            sxy += w * dx * dy;
+            syy += w * dy * dy;
         }
-        return (c, m2.scale(1.0 / wsum));
+        let (sxx, sxy, syy) = (sxx * inv, sxy * inv, syy * inv);
+        // (the point's height is set by the common plane afterwards; it is put on the face)
+        let c = pr.x + u * cx + v * cy + nref * top;
+        let m2 = Mat3::outer(u, u * sxx + v * sxy).add(&Mat3::outer(v, u * sxy + v * syy));
+        return (c, m2);
     }
     // fallback: deepest vertex of the incident body
     let nl = pi.r.tr_mul_vec(nref);
@@ -1462,14 +1511,16 @@ pub(super) fn blends(face_overlap: f64, overlap: f64) -> bool {
 #[allow(clippy::too_many_arguments)]
 fn contact_point(
     a: &ConvexPolyhedron,
+    ta: &Topology,
     pa: &Pose,
     b: &ConvexPolyhedron,
+    tb: &Topology,
     pb: &Pose,
     best: &Best,
 ) -> (Vec3, Mat3) {
     let face = |feature: Feature, n: Vec3| match feature {
-        Feature::FaceA(f) => Some(face_contact_point(a, pa, f as usize, n, b, pb)),
-        Feature::FaceB(g) => Some(face_contact_point(b, pb, g as usize, -n, a, pa)),
+        Feature::FaceA(f) => Some(face_contact_point(a, ta, pa, f as usize, n, b, pb)),
+        Feature::FaceB(g) => Some(face_contact_point(b, tb, pb, g as usize, -n, a, pa)),
         _ => None,
     };
     match best.feature {
@@ -1600,6 +1651,133 @@ mod tests {
             }
         }
         assert!(sizes > 1000 && empty > 100, "{sizes} {empty}");
+    }
+
+    /// The patch of a face contact, clipped in world coordinates by the reference face's edge
+    /// planes with the plain branching Sutherland–Hodgman loop: the independent reference of
+    /// the face-frame clip.
+    fn world_frame_patch(
+        refp: &ConvexPolyhedron,
+        pr: &Pose,
+        rf: usize,
+        nref: Vec3,
+        inc: &ConvexPolyhedron,
+        pi: &Pose,
+    ) -> Option<(Vec3, Mat3, bool)> {
+        let g = incident_face(inc, pi, nref);
+        let mut clipped = false;
+        let mut poly: Vec<Vec3> = inc
+            .face_loop(g)
+            .iter()
+            .map(|&v| pi.to_world(inc.vertices[v as usize]))
+            .collect();
+        let rl: Vec<Vec3> = refp
+            .face_loop(rf)
+            .iter()
+            .map(|&v| pr.to_world(refp.vertices[v as usize]))
+            .collect();
+        for k in 0..rl.len() {
+            let (a, b) = (rl[k], rl[(k + 1) % rl.len()]);
+            let s = (b - a).cross(nref);
+            let d = |p: Vec3| s.dot(p - a);
+            let mut out = Vec::new();
+            for m in 0..poly.len() {
+                let (p, q) = (poly[m], poly[(m + 1) % poly.len()]);
+                if d(p) <= 0.0 {
+                    out.push(p);
+                } else {
+                    clipped = true;
+                }
+                if (d(p) < 0.0 && d(q) > 0.0) || (d(p) > 0.0 && d(q) < 0.0) {
+                    out.push(p + (q - p) * (d(p) / (d(p) - d(q))));
+                }
+            }
+            poly = out;
+        }
+        let plane = nref.dot(pr.x) + pr.s * refp.faces[rf].offset;
+        let depth = |p: Vec3| (plane - nref.dot(p)).max(0.0);
+        let w: f64 = poly.iter().map(|&p| depth(p)).sum();
+        if !(w > 0.0) {
+            return None;
+        }
+        let c = poly.iter().fold(Vec3::ZERO, |acc, &p| acc + p * depth(p)) * (1.0 / w);
+        let mut m2 = Mat3::ZERO;
+        for &p in &poly {
+            let d = p - c;
+            let d = d - nref * d.dot(nref);
+            m2 = m2.add(&Mat3::outer(d, d).scale(depth(p) / w));
+        }
+        Some((c, m2, clipped))
+    }
+
+    #[test]
+    fn face_frame_patch_matches_the_world_frame_clip() {
+        use crate::pour::{random_angular_shape, Rng};
+        let mut rng = Rng::new(11);
+        let shapes: Vec<ConvexPolyhedron> = (0..6)
+            .map(|_| random_angular_shape(&mut rng, 14).unwrap())
+            .collect();
+        let tops: Vec<Topology> = shapes.iter().map(Topology::of).collect();
+        let (mut compared, mut cut) = (0, 0);
+        for k in 0..4000 {
+            let (i, j) = (k % 6, (k / 6) % 6);
+            let (a, b) = (&shapes[i], &shapes[j]);
+            let pa = Pose {
+                x: Vec3::new(
+                    rng.range(-3.0, 3.0),
+                    rng.range(-3.0, 3.0),
+                    rng.range(0.0, 2.0),
+                ),
+                r: rng.rotation().to_matrix(),
+                s: rng.range(0.5, 1.5),
+            };
+            let sb = rng.range(0.5, 1.5);
+            let d = rng.range(0.3, 1.0) * (a.bounding_radius * pa.s + b.bounding_radius * sb);
+            let pb = Pose {
+                x: pa.x + rng.unit_vector() * d,
+                r: rng.rotation().to_matrix(),
+                s: sb,
+            };
+            let mut best = Best::new();
+            let (fa, fb) = (FaceNormals::new(a, &pa), FaceNormals::new(b, &pb));
+            full_search(
+                a, &tops[i], &pa, &fa, b, &tops[j], &pb, &fb, &mut best, true,
+            );
+            if !(best.overlap > 0.0) {
+                continue;
+            }
+            let (refp, tr, pr, rf, nref, inc, pi) = match best.feature {
+                Feature::FaceA(f) => (a, &tops[i], &pa, f as usize, best.normal, b, &pb),
+                Feature::FaceB(g) => (b, &tops[j], &pb, g as usize, -best.normal, a, &pa),
+                _ => continue,
+            };
+            let Some((c_ref, m_ref, clipped)) = world_frame_patch(refp, pr, rf, nref, inc, pi)
+            else {
+                continue;
+            };
+            let (c, m2) = face_contact_point(refp, tr, pr, rf, nref, inc, pi);
+            // the face-frame point lies on the face; compare in the plane (the common plane
+            // sets the height)
+            let on_plane = |p: Vec3| p - nref * nref.dot(p - pr.x);
+            let scale = refp.bounding_radius * pr.s;
+            assert!(
+                (on_plane(c) - on_plane(c_ref)).norm() < 1e-12 * scale,
+                "pair {k}: point {c:?} against {c_ref:?}"
+            );
+            for r in 0..3 {
+                let e = (m2.rows[r] - m_ref.rows[r]).max_abs();
+                assert!(
+                    e < 1e-12 * scale * scale,
+                    "pair {k}: patch row {r} off by {e}"
+                );
+            }
+            compared += 1;
+            cut += clipped as usize;
+        }
+        assert!(compared > 300, "{compared} face patches compared");
+        // most patches are cut by the reference face's edges (the case the frames differ in)
+        assert!(cut > compared / 2, "{cut} of {compared} patches cut");
+        println!("{compared} face patches compared, {cut} of them cut by the face's edges");
     }
 
     #[test]

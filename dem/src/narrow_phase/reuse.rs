@@ -166,10 +166,13 @@ fn candidate_overlap(
 /// the origin lies on the Minkowski difference, so `δ(n') ≥ n'·p* = δ(n*) (n'·n*) > 0`: a
 /// positive overlap of the feature is enough.
 #[inline]
+#[allow(clippy::too_many_arguments)]
 pub(super) fn reevaluate(
     a: &ConvexPolyhedron,
+    ta: &Topology,
     pa: &Pose,
     b: &ConvexPolyhedron,
+    tb: &Topology,
     pb: &Pose,
     cache: &mut PlaneCache,
     incident: u16,
@@ -212,10 +215,10 @@ pub(super) fn reevaluate(
     }
     let (point, patch) = match feature {
         Feature::FaceA(f) => {
-            face_contact_point_on(a, pa, f as usize, normal, b, pb, incident as usize)
+            face_contact_point_on(a, ta, pa, f as usize, normal, b, pb, incident as usize)
         }
         Feature::FaceB(g) => {
-            face_contact_point_on(b, pb, g as usize, -normal, a, pa, incident as usize)
+            face_contact_point_on(b, tb, pb, g as usize, -normal, a, pa, incident as usize)
         }
         Feature::Edges(ea, eb) => {
             // the budget keeps the best face overlap above twice the edge overlap: no blend
