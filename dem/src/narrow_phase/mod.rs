@@ -1309,28 +1309,29 @@ type ClipBuf = Buf<Vec3, { CLIP_CAP + 1 }>;
 
 /// Sutherland–Hodgman clip of the polygon `src` (points `(x, y, depth)` in a face's frame) by
 /// the half-plane `s_u x + s_v y ≤ off` into `dst`; the depth is carried along (it is affine).
-/// Returns false, leaving `dst` alone, when every point is inside: the clip would copy `src`.
-/// Every candidate point is written and only the kept ones are counted, so the clip loop has
-/// no data-dependent branch (the kept points are those of the branching form).
-fn clip(src: &ClipBuf, dst: &mut ClipBuf, [su, sv]: [f64; 2], off: f64) -> bool {
-    let src = src.as_slice();
-    let mut d: Buf<f64, { CLIP_CAP + 1 }> = Buf::new();
-    d.fill(src.len(), |k| su * src[k].x + sv * src[k].y - off);
-    let d = d.as_slice();
-    // (one branch for the whole polygon; a NaN distance clips, as the loop would treat it)
-    if !d.iter().fold(false, |out, &x| out | !(x <= 0.0)) {
-        return false;
-    }
+/// Every candidate point is written and only the kept ones are counted, so the loop has no
+/// data-dependent branch (the kept points are those of the branching form).
+fn clip(src: &ClipBuf, dst: &mut ClipBuf, [su, sv]: [f64; 2], off: f64) {
     dst.clear();
+    let src = src.as_slice();
+    let Some(&first) = src.first() else {
+        return;
+    };
+    let dist = |p: Vec3| su * p.x + sv * p.y - off;
+    // each point's distance once: the end of one edge is the start of the next
+    let d_first = dist(first);
+    let (mut p, mut dp) = (first, d_first);
     for k in 0..src.len() {
-        let l = if k + 1 == src.len() { 0 } else { k + 1 };
-        let (p, dp, q, dq) = (src[k], d[k], src[l], d[l]);
+        let (q, dq) = match src.get(k + 1) {
+            Some(&q) => (q, dist(q)),
+            None => (first, d_first),
+        };
         dst.push_or_hold(p, dp <= 0.0);
         let crosses = ((dp < 0.0) & (dq > 0.0)) | ((dp > 0.0) & (dq < 0.0));
         let t = dp / (dp - dq);
         dst.push_or_hold(p + (q - p) * t, crosses);
+        (p, dp) = (q, dq);
     }
-    true
 }
 
 /// Depth-weighted centroid of the incident face of `inc` clipped by face `rf` of `refp`, and
@@ -1405,16 +1406,16 @@ fn face_contact_point_on(
     let lines = &tr.clip_lines[face.start as usize..(face.start + face.len) as usize];
     let mut in_a = true;
     for &[su, sv, o] in lines {
-        let (src, dst) = if in_a {
-            (&buf_a, &mut buf_b)
+        let n = if in_a {
+            clip(&buf_a, &mut buf_b, [su, sv], pr.s * o);
+            buf_b.len()
         } else {
-            (&buf_b, &mut buf_a)
+            clip(&buf_b, &mut buf_a, [su, sv], pr.s * o);
+            buf_a.len()
         };
-        if clip(src, dst, [su, sv], pr.s * o) {
-            in_a = !in_a;
-            if dst.len() == 0 {
-                break;
-            }
+        in_a = !in_a;
+        if n == 0 {
+            break;
         }
     }
     let poly = (if in_a { &buf_a } else { &buf_b }).as_slice();
