@@ -198,8 +198,7 @@ impl Energy {
     }
 }
 
-/// Result of one pair: force on the second body and torques on both (N, N·m). The scatter
-/// path keeps only `force`, of touching pairs, for the `contacts()` probe.
+/// Result of one pair: force on the second body and torques on both (N, N·m).
 #[derive(Clone, Copy, Default)]
 struct PairOut {
     force: Vec3,
@@ -229,7 +228,13 @@ struct WallOut {
 #[derive(Default)]
 struct Scratch {
     rotation: Vec<Mat3>,
-    pair_out: Vec<PairOut>,
+    /// Per listed pair: the force on its second body at the last evaluation (N; touching pairs
+    /// only), for the `contacts()` probe and the buffered gather. Dense, so that the paths that
+    /// scatter write 24 bytes per pair, not a whole `PairOut`.
+    pair_force: Vec<Vec3>,
+    /// Per listed pair: the torques on its first and second body (N·m); written and read by
+    /// the buffered path only.
+    pair_torque: Vec<[Vec3; 2]>,
     wall_out: Vec<WallOut>,
     geometry: Vec<Option<ContactGeometry>>,
     wall_geometry: Vec<Option<ContactGeometry>>,
@@ -1198,7 +1203,8 @@ impl World {
                 let s = &mut self.scratch;
                 s.contact_force.fill(Vec3::ZERO);
                 s.contact_torque.fill(Vec3::ZERO);
-                s.pair_out.fill(PairOut::default());
+                s.pair_force.fill(Vec3::ZERO);
+                s.pair_torque.fill([Vec3::ZERO; 2]);
                 s.wall_out.fill(WallOut::default());
                 return Ok(());
             }
@@ -1446,8 +1452,9 @@ impl World {
             s.second_list[fill[j] as usize] = k as u32;
             fill[j] += 1;
         }
-        s.pair_out
-            .resize(self.state.pairs.len(), PairOut::default());
+        s.pair_force.resize(self.state.pairs.len(), Vec3::ZERO);
+        s.pair_torque
+            .resize(self.state.pairs.len(), [Vec3::ZERO; 2]);
         s.wall_out
             .resize(self.state.wall_pairs.len(), WallOut::default());
         s.contact_force.resize(n, Vec3::ZERO);
@@ -1542,7 +1549,8 @@ impl World {
         } = &mut self.state;
         let Scratch {
             rotation,
-            pair_out,
+            pair_force,
+            pair_torque,
             wall_out,
             geometry,
             wall_geometry,
@@ -1612,7 +1620,7 @@ impl World {
                 contact_torque.fill(Vec3::ZERO);
                 for ((p, out), g) in pairs
                     .iter_mut()
-                    .zip(pair_out.iter_mut())
+                    .zip(pair_force.iter_mut())
                     .zip(geometry.iter())
                 {
                     let (i, j) = (p.i as usize, p.j as usize);
@@ -1622,7 +1630,7 @@ impl World {
                     }
                     let o = ctx.pair_law(i, j, *g, &mut p.history, dt_shear);
                     o.scatter(i, j, contact_force, contact_torque);
-                    out.force = o.force;
+                    *out = o.force;
                 }
                 for ((p, out), g) in wall_pairs
                     .iter_mut()
@@ -1638,12 +1646,15 @@ impl World {
             } else {
                 pairs
                     .par_iter_mut()
-                    .zip(pair_out.par_iter_mut())
+                    .zip(pair_force.par_iter_mut())
+                    .zip(pair_torque.par_iter_mut())
                     .zip(geometry.par_iter())
                     .with_min_len(PAR_MIN_LEN)
-                    .for_each(|((p, out), g)| {
-                        *out =
-                            ctx.pair_law(p.i as usize, p.j as usize, *g, &mut p.history, dt_shear)
+                    .for_each(|(((p, f), t), g)| {
+                        let o =
+                            ctx.pair_law(p.i as usize, p.j as usize, *g, &mut p.history, dt_shear);
+                        *f = o.force;
+                        *t = [o.torque_i, o.torque_j];
                     });
                 wall_pairs
                     .par_iter_mut()
@@ -1663,7 +1674,7 @@ impl World {
             contact_torque.fill(Vec3::ZERO);
             for (((p, out), until), tr) in pairs
                 .iter_mut()
-                .zip(pair_out.iter_mut())
+                .zip(pair_force.iter_mut())
                 .zip(apart_until.iter_mut())
                 .zip(track.iter_mut())
             {
@@ -1673,7 +1684,7 @@ impl World {
                 if let Some(o) = ctx.pair(p, until, tr) {
                     o.scatter(p.i as usize, p.j as usize, contact_force, contact_torque);
                     // the force alone is kept, for the `contacts()` probe (touching pairs only)
-                    out.force = o.force;
+                    *out = o.force;
                 }
             }
             for (p, out) in wall_pairs.iter_mut().zip(wall_out.iter_mut()) {
@@ -1708,7 +1719,7 @@ impl World {
                     cross_out,
                     Lists {
                         pairs,
-                        pair_out,
+                        pair_force,
                         apart_until,
                         track,
                         wall_pairs,
@@ -1738,12 +1749,15 @@ impl World {
             self.profile.buffered_passes += 1;
             pairs
                 .par_iter_mut()
-                .zip(pair_out.par_iter_mut())
+                .zip(pair_force.par_iter_mut())
+                .zip(pair_torque.par_iter_mut())
                 .zip(apart_until.par_iter_mut())
                 .zip(track.par_iter_mut())
                 .with_min_len(PAR_MIN_LEN)
-                .for_each(|(((p, out), until), tr)| {
-                    *out = ctx.pair(p, until, tr).unwrap_or_default()
+                .for_each(|((((p, f), t), until), tr)| {
+                    let o = ctx.pair(p, until, tr).unwrap_or_default();
+                    *f = o.force;
+                    *t = [o.torque_i, o.torque_j];
                 });
             wall_pairs
                 .par_iter_mut()
@@ -1755,7 +1769,8 @@ impl World {
         }
         let t3 = Instant::now();
         let gathered = buffered || (self.profiling && !serial);
-        let (pair_out, wall_out, second_list) = (&*pair_out, &*wall_out, &*second_list);
+        let (pair_force, pair_torque) = (&*pair_force, &*pair_torque);
+        let (wall_out, second_list) = (&*wall_out, &*second_list);
         let (bad, vmax2) = force
             .par_iter_mut()
             .zip(torque.par_iter_mut())
@@ -1770,13 +1785,12 @@ impl World {
                     let mut f = Vec3::ZERO;
                     let mut t = Vec3::ZERO;
                     for &k in &second_list[second_start[b] as usize..second_start[b + 1] as usize] {
-                        let o = &pair_out[k as usize];
-                        f += o.force;
-                        t += o.torque_j;
+                        f += pair_force[k as usize];
+                        t += pair_torque[k as usize][1];
                     }
-                    for o in &pair_out[first_start[b] as usize..first_start[b + 1] as usize] {
-                        f -= o.force;
-                        t += o.torque_i;
+                    for k in first_start[b] as usize..first_start[b + 1] as usize {
+                        f -= pair_force[k];
+                        t += pair_torque[k][0];
                     }
                     for o in &wall_out[wall_start[b] as usize..wall_start[b + 1] as usize] {
                         f += o.force;
@@ -1989,7 +2003,7 @@ impl World {
             if pc.history.overlap > 0.0 {
                 let mut h = pc.history;
                 if let Some(g) = ctx.pair_geometry(pc.i as usize, pc.j as usize, &mut h) {
-                    let f = s.pair_out.get(k).map(|o| o.force).unwrap_or(Vec3::ZERO);
+                    let f = s.pair_force.get(k).copied().unwrap_or(Vec3::ZERO);
                     out.push(ContactRecord {
                         body: pc.i as usize,
                         other: Counterpart::Body(pc.j as usize),
@@ -2169,7 +2183,7 @@ impl Drop for KeepAwake {
 /// The per-pair lists of one force pass, cut together into ranges.
 struct Lists<'a> {
     pairs: &'a mut [PairContact],
-    pair_out: &'a mut [PairOut],
+    pair_force: &'a mut [Vec3],
     apart_until: &'a mut [f64],
     track: &'a mut [Track],
     wall_pairs: &'a mut [PairContact],
@@ -2213,7 +2227,7 @@ fn ranged_pass(
         from[0] = 0;
         pieces(&mut *l.pairs, &from)
             .into_par_iter()
-            .zip(pieces(&mut *l.pair_out, &from))
+            .zip(pieces(&mut *l.pair_force, &from))
             .zip(pieces(&mut *l.apart_until, &from))
             .zip(pieces(&mut *l.track, &from))
             .zip(pieces(&mut *cross_out, &slots))
@@ -2223,7 +2237,7 @@ fn ranged_pass(
                     let k = k as usize - from[q];
                     *o = match ctx.pair(&mut pa[k], &mut pu[k], &mut pt[k]) {
                         Some(r) => {
-                            po[k].force = r.force;
+                            po[k] = r.force;
                             r
                         }
                         None => PairOut::default(),
@@ -2256,7 +2270,7 @@ fn ranged_pass(
         .collect::<Vec<_>>();
     let ranges: Vec<_> = pieces(l.pairs, &at)
         .into_par_iter()
-        .zip(pieces(l.pair_out, &at))
+        .zip(pieces(l.pair_force, &at))
         .zip(pieces(l.apart_until, &at))
         .zip(pieces(l.track, &at))
         .zip(pieces(l.wall_pairs, &walls))
@@ -2341,7 +2355,7 @@ fn own_pairs(
     ctx: &Ctx,
     m: usize,
     pairs: &mut [PairContact],
-    out: &mut [PairOut],
+    out: &mut [Vec3],
     apart_until: &mut [f64],
     track: &mut [Track],
     cf: &mut [Vec3],
@@ -2350,7 +2364,7 @@ fn own_pairs(
     for (((p, out), until), tr) in pairs.iter_mut().zip(out).zip(apart_until).zip(track) {
         if let Some(o) = ctx.pair(p, until, tr) {
             o.scatter(p.i as usize - m, p.j as usize - m, cf, ct);
-            out.force = o.force;
+            *out = o.force;
         }
     }
 }
