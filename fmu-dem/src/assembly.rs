@@ -593,6 +593,26 @@ struct Pose {
     velocity: Vec3,
 }
 
+/// Renumbers the particles (bodies `0..particles.len()`) of `world` along a Morton curve of
+/// cells one mean particle size wide, and `particles` with them; the crosstie and the base
+/// plate keep their ids after them. Neighbours in space are then neighbours in memory: the
+/// two-thread force pass splits the bodies into ranges that few contacts cross (47 % of the
+/// pairs of the shipped box crossed before, in preparation order) and the caches see fewer
+/// bodies per step. Deterministic (ties keep their order).
+fn in_spatial_order(world: &mut World, particles: &mut Vec<Particle>) -> Result<(), DemError> {
+    let n = particles.len();
+    if n == 0 {
+        return Ok(());
+    }
+    let cell = particles.iter().map(|p| p.size).sum::<f64>() / n as f64;
+    let positions: Vec<Vec3> = (0..n).map(|b| world.position(b)).collect();
+    let mut order = dem::spatial_order(&positions, cell);
+    order.extend(n..world.body_count());
+    world.renumber(&order)?;
+    *particles = order[..n].iter().map(|&k| particles[k]).collect();
+    Ok(())
+}
+
 /// Adapter for the missing `World::remove_bodies`: a new world with the kept particles at their
 /// current poses (contact histories are lost; the caller settles again).
 #[allow(clippy::too_many_arguments)]
@@ -1195,6 +1215,8 @@ impl Assembly {
         for l in lines {
             say(l, &mut log);
         }
+        let mut particles = particles;
+        in_spatial_order(&mut world, &mut particles).map_err(eng("spatial order"))?;
         let report = PrepReport {
             particles: n,
             generated,
@@ -1252,6 +1274,18 @@ impl Assembly {
         state.step = 0;
         self.state = state;
         Ok(())
+    }
+
+    /// This assembly with its particles renumbered in space (see [`in_spatial_order`]), for an
+    /// assembly written before preparations did it. The state is the same, body by body.
+    pub fn spatially_ordered(&self) -> Result<Assembly, AssemblyError> {
+        let mut w = self.world()?;
+        let mut out = self.clone();
+        in_spatial_order(&mut w, &mut out.particles).map_err(eng("spatial order"))?;
+        let mut state = w.clone_state();
+        (state.time, state.step) = (self.state.time, self.state.step);
+        out.state = state;
+        Ok(out)
     }
 
     /// Index of the base plate body (with a subgrade).

@@ -525,3 +525,82 @@ fn conditioning_with_held_shoulders_writes_their_contacts_back() {
     assert!(rest);
     assert!(dz.abs() < 1e-5, "seats moved {dz} m on release");
 }
+
+/// Mean distance between the centroids of consecutive particles (m): small when neighbours in
+/// memory are neighbours in space.
+fn consecutive_distance(a: &Assembly) -> f64 {
+    let x = &a.state.position[..a.particles.len()];
+    x.windows(2).map(|w| (w[1] - w[0]).norm()).sum::<f64>() / (x.len() - 1) as f64
+}
+
+#[test]
+fn spatial_order_renumbers_particles_and_keeps_their_state() {
+    let a = assembly();
+    let n = a.particles.len();
+    // the shipped assembly is in spatial order: ordering it again changes nothing
+    let again = a.spatially_ordered().unwrap();
+    assert!(again.particles == a.particles && again.state == a.state);
+    // shuffled (the crosstie stays last), then ordered again: the same particles in the same
+    // states, in an order as coherent as the shipped one
+    let mut rng = dem::Rng::new(5);
+    let mut order: Vec<usize> = (0..n).collect();
+    for k in (1..n).rev() {
+        order.swap(k, (rng.next_u64() % (k as u64 + 1)) as usize);
+    }
+    order.extend(n..a.state.position.len());
+    let mut w = a.world().unwrap();
+    w.renumber(&order).unwrap();
+    let mut shuffled = (*a).clone();
+    shuffled.particles = order[..n].iter().map(|&k| a.particles[k]).collect();
+    shuffled.state = w.clone_state();
+    let sorted = shuffled.spatially_ordered().unwrap();
+    let key = |s: &Assembly| {
+        let mut v: Vec<_> = (0..n)
+            .map(|b| {
+                let (x, q, v) = (
+                    s.state.position[b],
+                    s.state.orientation[b],
+                    s.state.velocity[b],
+                );
+                let p = s.particles[b];
+                [
+                    x.x,
+                    x.y,
+                    x.z,
+                    q.w,
+                    q.x,
+                    q.y,
+                    q.z,
+                    v.x,
+                    v.y,
+                    v.z,
+                    p.size,
+                    p.shape as f64,
+                ]
+                .map(f64::to_bits)
+            })
+            .collect();
+        v.sort();
+        v
+    };
+    assert!(
+        key(&sorted) == key(&a),
+        "the particles or their states changed"
+    );
+    let tie = a.tie();
+    assert_eq!(sorted.state.position[tie], a.state.position[tie]);
+    let (d_shuffled, d_sorted, d_shipped) = (
+        consecutive_distance(&shuffled),
+        consecutive_distance(&sorted),
+        consecutive_distance(&a),
+    );
+    println!("consecutive particles: {d_shuffled:.4} m shuffled, {d_sorted:.4} m ordered, {d_shipped:.4} m shipped");
+    assert!(d_sorted < 0.5 * d_shuffled);
+    assert!((d_sorted - d_shipped).abs() < 0.1 * d_shipped);
+    // the contact force on the crosstie is the same sum, in another order
+    let (f0, f1) = (
+        a.world().unwrap().contact_force(tie),
+        sorted.world().unwrap().contact_force(tie),
+    );
+    assert!((f0 - f1).norm() < 1e-9 * f0.norm(), "{f0:?} against {f1:?}");
+}

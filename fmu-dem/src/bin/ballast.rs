@@ -66,6 +66,13 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Renumbers the particles of an assembly in space (as preparations do since session 12),
+    /// in place or to --out; the state is the same, body by body.
+    Sort {
+        assembly: PathBuf,
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Prints the checks of an assembly.
     Check { assembly: PathBuf },
     /// Traffic conditioning: N rail-seat half-sine load cycles (ACELA, × factor), each followed by
@@ -264,6 +271,16 @@ fn main() -> Result<()> {
             a.write(&out)?;
             println!("{}", a.report.log.last().map_or("", |s| s.as_str()));
             println!("wrote {}", out.display());
+        }
+        Command::Sort { assembly, out } => {
+            let a = Assembly::read(&assembly)?.spatially_ordered()?;
+            let out = out.unwrap_or(assembly);
+            a.write(&out)?;
+            println!(
+                "wrote {} ({} particles in spatial order)",
+                out.display(),
+                a.particles.len()
+            );
         }
         Command::Check { assembly } => {
             let a = Assembly::read(&assembly)?;
@@ -524,8 +541,8 @@ fn bench(path: &std::path::Path, duration: f64) -> Result<()> {
         pulse.amplitude,
         pulse.duration
     );
-    println!("| threads | plane reuse | simulated (s) | wall (s) | wall per simulated s | particle-steps/s | evaluations reused |");
-    println!("|---|---|---|---|---|---|---|");
+    println!("| threads | plane reuse | simulated (s) | wall (s) | wall per simulated s | particle-steps/s | evaluations reused | force passes ranged / buffered |");
+    println!("|---|---|---|---|---|---|---|---|");
     let mut per_second = Vec::new();
     // the 1-thread run once more without the common-plane reuse, last (same state: the
     // rows must agree on every number but the time)
@@ -533,28 +550,33 @@ fn bench(path: &std::path::Path, duration: f64) -> Result<()> {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()?;
-        let (wall, steps, share) = pool.install(|| -> Result<(f64, f64, f64)> {
-            let mut s = Sim::new(a.clone(), SimOptions::default())?;
-            s.engine()?.set_plane_reuse(reuse);
-            let h = 1e-3;
-            let n = (duration / h).round() as usize;
-            let t0 = Instant::now();
-            for k in 0..n {
-                let t = k as f64 * h;
-                s.advance(h, pulse.force(t + 0.5 * h), 0.0)?;
-            }
-            let wall = t0.elapsed().as_secs_f64();
-            let [reused, searched] = s.engine()?.plane_reuse_counts();
-            let share = reused as f64 / (reused + searched).max(1) as f64;
-            Ok((wall, duration / s.time_step(), share))
-        })?;
+        let (wall, steps, share, paths) =
+            pool.install(|| -> Result<(f64, f64, f64, [u64; 2])> {
+                let mut s = Sim::new(a.clone(), SimOptions::default())?;
+                s.engine()?.set_plane_reuse(reuse);
+                let h = 1e-3;
+                let n = (duration / h).round() as usize;
+                let t0 = Instant::now();
+                for k in 0..n {
+                    let t = k as f64 * h;
+                    s.advance(h, pulse.force(t + 0.5 * h), 0.0)?;
+                }
+                let wall = t0.elapsed().as_secs_f64();
+                let [reused, searched] = s.engine()?.plane_reuse_counts();
+                let share = reused as f64 / (reused + searched).max(1) as f64;
+                let p = s.engine()?.profile();
+                let paths = [p.ranged_passes, p.buffered_passes];
+                Ok((wall, duration / s.time_step(), share, paths))
+            })?;
         let ps = wall / duration;
         per_second.push(ps);
         println!(
-            "| {threads} | {} | {duration} | {wall:.2} | {ps:.1} | {:.3e} | {:.1} % |",
+            "| {threads} | {} | {duration} | {wall:.2} | {ps:.1} | {:.3e} | {:.1} % | {} / {} |",
             if reuse { "on" } else { "off" },
             steps * a.particles.len() as f64 / wall,
-            100.0 * share
+            100.0 * share,
+            paths[0],
+            paths[1]
         );
     }
     // save + restore as the FMU does it (clone_from of the model)
