@@ -1711,34 +1711,53 @@ mod tests {
         Some((c, m2, clipped))
     }
 
+    /// Six random 14-point hulls with their topologies, and the generator to go on with.
+    fn random_hulls(seed: u64) -> (crate::pour::Rng, Vec<ConvexPolyhedron>, Vec<Topology>) {
+        let mut rng = crate::pour::Rng::new(seed);
+        let shapes: Vec<ConvexPolyhedron> = (0..6)
+            .map(|_| crate::pour::random_angular_shape(&mut rng, 14).unwrap())
+            .collect();
+        let tops = shapes.iter().map(Topology::of).collect();
+        (rng, shapes, tops)
+    }
+
+    /// Random poses of `a` (centroid `x`) and `b`, their centroids `far` × the sum of the
+    /// scaled bounding radii apart (`far` drawn from the range).
+    fn random_poses(
+        rng: &mut crate::pour::Rng,
+        a: &ConvexPolyhedron,
+        b: &ConvexPolyhedron,
+        x: Vec3,
+        far: (f64, f64),
+    ) -> (Pose, Pose) {
+        let pa = Pose {
+            x,
+            r: rng.rotation().to_matrix(),
+            s: rng.range(0.5, 1.5),
+        };
+        let sb = rng.range(0.5, 1.5);
+        let d = rng.range(far.0, far.1) * (a.bounding_radius * pa.s + b.bounding_radius * sb);
+        let pb = Pose {
+            x: pa.x + rng.unit_vector() * d,
+            r: rng.rotation().to_matrix(),
+            s: sb,
+        };
+        (pa, pb)
+    }
+
     #[test]
     fn face_frame_patch_matches_the_world_frame_clip() {
-        use crate::pour::{random_angular_shape, Rng};
-        let mut rng = Rng::new(11);
-        let shapes: Vec<ConvexPolyhedron> = (0..6)
-            .map(|_| random_angular_shape(&mut rng, 14).unwrap())
-            .collect();
-        let tops: Vec<Topology> = shapes.iter().map(Topology::of).collect();
+        let (mut rng, shapes, tops) = random_hulls(11);
         let (mut compared, mut cut) = (0, 0);
         for k in 0..4000 {
             let (i, j) = (k % 6, (k / 6) % 6);
             let (a, b) = (&shapes[i], &shapes[j]);
-            let pa = Pose {
-                x: Vec3::new(
-                    rng.range(-3.0, 3.0),
-                    rng.range(-3.0, 3.0),
-                    rng.range(0.0, 2.0),
-                ),
-                r: rng.rotation().to_matrix(),
-                s: rng.range(0.5, 1.5),
-            };
-            let sb = rng.range(0.5, 1.5);
-            let d = rng.range(0.3, 1.0) * (a.bounding_radius * pa.s + b.bounding_radius * sb);
-            let pb = Pose {
-                x: pa.x + rng.unit_vector() * d,
-                r: rng.rotation().to_matrix(),
-                s: sb,
-            };
+            let x = Vec3::new(
+                rng.range(-3.0, 3.0),
+                rng.range(-3.0, 3.0),
+                rng.range(0.0, 2.0),
+            );
+            let (pa, pb) = random_poses(&mut rng, a, b, x, (0.3, 1.0));
             let mut best = Best::new();
             let (fa, fb) = (FaceNormals::new(a, &pa), FaceNormals::new(b, &pb));
             full_search(
@@ -1783,29 +1802,13 @@ mod tests {
 
     #[test]
     fn pruned_exhaustive_search_gives_the_unpruned_result() {
-        use crate::pour::{random_angular_shape, Rng};
-        let mut rng = Rng::new(7);
-        let shapes: Vec<ConvexPolyhedron> = (0..6)
-            .map(|_| random_angular_shape(&mut rng, 14).unwrap())
-            .collect();
-        let tops: Vec<Topology> = shapes.iter().map(Topology::of).collect();
+        let (mut rng, shapes, tops) = random_hulls(7);
         let (mut touching, mut edges) = (0, 0);
         for k in 0..3000 {
             let (i, j) = (k % 6, (k / 6) % 6);
             let (a, b) = (&shapes[i], &shapes[j]);
-            let pa = Pose {
-                x: Vec3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), 0.0),
-                r: rng.rotation().to_matrix(),
-                s: rng.range(0.5, 1.5),
-            };
-            let reach = a.bounding_radius * pa.s;
-            let sb = rng.range(0.5, 1.5);
-            let d = rng.range(0.3, 1.05) * (reach + b.bounding_radius * sb);
-            let pb = Pose {
-                x: pa.x + rng.unit_vector() * d,
-                r: rng.rotation().to_matrix(),
-                s: sb,
-            };
+            let x = Vec3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), 0.0);
+            let (pa, pb) = random_poses(&mut rng, a, b, x, (0.3, 1.05));
             let run = |prune| {
                 let mut best = Best::new();
                 let (fa, fb) = (FaceNormals::new(a, &pa), FaceNormals::new(b, &pb));
