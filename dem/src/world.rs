@@ -30,6 +30,11 @@ use std::time::Instant;
 /// Smallest chunk of bodies or pairs handed to one rayon task.
 const PAR_MIN_LEN: usize = 512;
 
+/// Smallest chunk of bodies of the kick–drift pass: a polyhedron's kick and drift (rotation,
+/// quaternion, motion bound) take about 80 ns, so a box of a few hundred stones is still worth
+/// splitting between two threads.
+const DRIFT_MIN_LEN: usize = 64;
+
 /// Body ranges per thread in the parallel force pass (see `split`). More would balance better
 /// but cross more pairs: two per thread were 3–8 % slower on the 10k piles.
 const RANGES_PER_THREAD: usize = 1;
@@ -1857,7 +1862,7 @@ impl World {
                 .zip(angular_velocity.par_iter_mut())
                 .zip(self.scratch.rotation.par_iter_mut())
                 .zip(self.scratch.motion.par_iter_mut())
-                .with_min_len(PAR_MIN_LEN)
+                .with_min_len(DRIFT_MIN_LEN)
                 .enumerate()
                 .map(|(b, (((((x, q), v), w), r), m))| {
                     let k = &hot[b];
