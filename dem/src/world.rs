@@ -336,6 +336,9 @@ pub struct World {
     plane_reuse: bool,
     profile: Profile,
     traced: Vec<usize>,
+    /// Number of polyhedron bodies: none, and every pair is a sphere pair (no separation skip
+    /// to look up).
+    polyhedra: usize,
     trace: Vec<AccelerationSample>,
 }
 
@@ -393,6 +396,8 @@ struct Ctx<'a> {
     contacts: &'a ContactTable,
     /// Whether touching polyhedron pairs reuse their common plane under a motion bound.
     reuse: bool,
+    /// No polyhedron in the world: every pair is a sphere pair.
+    spheres_only: bool,
     /// Step of the drift that led to this configuration (s; 0 when none, e.g. a restore).
     dt: f64,
 }
@@ -558,6 +563,10 @@ impl Ctx<'_> {
         track: &mut Track,
     ) -> Option<PairOut> {
         let (i, j) = (p.i as usize, p.j as usize);
+        // (a sphere pair is never skipped: only polyhedra accumulate motion and gaps)
+        if self.spheres_only {
+            return self.sphere_pair(i, j, &mut p.history, self.dt);
+        }
         if self.motion[i] + self.motion[j] < *apart_until {
             return None;
         }
@@ -785,6 +794,7 @@ impl World {
             plane_reuse: true,
             profile: Profile::default(),
             traced: Vec::new(),
+            polyhedra: 0,
             trace: Vec::new(),
         })
     }
@@ -867,6 +877,7 @@ impl World {
             input_rotation,
         });
         self.hot.push(Hot::of(&self.props[id], &[]));
+        self.polyhedra += self.props[id].is_polyhedron as usize;
         let q = spec.orientation.mul(input_rotation).normalized();
         let st = &mut self.state;
         st.position.push(spec.position);
@@ -1598,6 +1609,7 @@ impl World {
             walls: &self.walls,
             contacts: &self.contacts,
             reuse: self.plane_reuse,
+            spheres_only: self.polyhedra == 0,
             dt: dt_shear,
         };
         if self.profiling {
@@ -2001,6 +2013,7 @@ impl World {
             walls: &self.walls,
             contacts: &self.contacts,
             reuse: false,
+            spheres_only: self.polyhedra == 0,
             dt: 0.0,
         };
         let s = &self.scratch;
