@@ -2400,13 +2400,14 @@ fn finish_check((bad, vmax2): (usize, f64), state: &State) -> Result<f64, DemErr
     Ok(vmax2)
 }
 
-/// `max` that propagates NaN (a NaN anywhere must trip the stability checks).
+/// `max` that propagates NaN (a NaN anywhere must trip the stability checks), as a select:
+/// `a` when it is larger or NaN, else `b` (larger, equal or NaN).
 #[inline]
 fn nan_max(a: f64, b: f64) -> f64 {
-    if a.is_nan() || b.is_nan() {
-        f64::NAN
+    if (a > b) | a.is_nan() {
+        a
     } else {
-        a.max(b)
+        b
     }
 }
 
@@ -2426,4 +2427,23 @@ fn merge_history(old: &[PairContact], keys: &[(u32, u32)]) -> Vec<PairContact> {
         out.push(PairContact { i, j, history });
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::nan_max;
+
+    #[test]
+    fn nan_max_is_the_larger_and_propagates_nan_from_either_side() {
+        assert_eq!(nan_max(1.0, 2.0), 2.0);
+        assert_eq!(nan_max(2.0, 1.0), 2.0);
+        assert_eq!(nan_max(-3.0, -3.0), -3.0);
+        assert!(nan_max(f64::NAN, 1.0).is_nan());
+        assert!(nan_max(1.0, f64::NAN).is_nan());
+        assert!(nan_max(f64::NAN, f64::NAN).is_nan());
+        assert_eq!(nan_max(f64::INFINITY, f64::NEG_INFINITY), f64::INFINITY);
+        // as the reductions use it, from 0
+        let xs = [0.5, f64::NAN, 3.0];
+        assert!(xs.iter().fold(0.0, |m, &x| nan_max(m, x)).is_nan());
+    }
 }
