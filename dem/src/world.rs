@@ -41,9 +41,11 @@ const RANGES_PER_THREAD: usize = 1;
 
 /// Largest share of listed pairs crossing the ranges for which the ranged force pass is
 /// used; above it every pair goes to a buffer that each body gathers. Measured on two
-/// threads: spheres in pour order (16 % crossing) +15 % ranged, polyhedra in pour order
-/// (23 %) −3 %, both in Morton order (2 %) +11 % and +3 %.
-const CROSS_LIMIT: f64 = 0.2;
+/// threads: spheres in pour order (16 % crossing) +15 % ranged, both kinds in Morton order
+/// (2 %) +11 % and +3 % (session 11); polyhedra in pour order (23 %) −3 % then, +1 to +6 %
+/// since the dense pair forces (session 12, so 0.3 rather than 0.2); bodies at random (≈ 50 %)
+/// stay buffered.
+const CROSS_LIMIT: f64 = 0.3;
 
 /// Safety margin of the separation skip (m): absolute part and part per metre of the pair's
 /// bounding radii (covers the rounding of the support values, ≈ 1e-16 relative).
