@@ -1443,7 +1443,17 @@ fn face_contact_point_on(
         let (sxx, sxy, syy) = (sxx * inv, sxy * inv, syy * inv);
         // (the point's height is set by the common plane afterwards; it is put on the face)
         let c = pr.x + u * cx + v * cy + nref * top;
-        let m2 = Mat3::outer(u, u * sxx + v * sxy).add(&Mat3::outer(v, u * sxy + v * syy));
+        // B M Bᵀ with B = [u v], entry by entry: each entry and its mirror are the same
+        // products summed in the same order, so the patch is exactly symmetric
+        let m = |i: usize, j: usize| {
+            u[i] * u[j] * sxx + (u[i] * v[j] + v[i] * u[j]) * sxy + v[i] * v[j] * syy
+        };
+        let (m01, m02, m12) = (m(0, 1), m(0, 2), m(1, 2));
+        let m2 = Mat3::from_rows(
+            Vec3::new(m(0, 0), m01, m02),
+            Vec3::new(m01, m(1, 1), m12),
+            Vec3::new(m02, m12, m(2, 2)),
+        );
         return (c, m2);
     }
     // fallback: deepest vertex of the incident body
@@ -1790,6 +1800,9 @@ mod tests {
                     e < 1e-12 * scale * scale,
                     "pair {k}: patch row {r} off by {e}"
                 );
+                for c in 0..3 {
+                    assert_eq!(m2.get(r, c).to_bits(), m2.get(c, r).to_bits(), "pair {k}");
+                }
             }
             compared += 1;
             cut += clipped as usize;
