@@ -37,16 +37,18 @@ fn probes_and_profiling_do_not_change_the_run() {
 
 #[test]
 fn contact_list_reports_unit_normals_and_balances_each_body() {
+    // 1.6 s: the pour has come to rest (at 0.4 s the stones were still falling, with 0 or 1
+    // contact at a time, so the checks below saw next to nothing; 287 contacts from 1.6 s on)
     let mut w = scene();
-    w.run(20_000).unwrap();
+    w.run(80_000).unwrap();
     let list = w.contacts();
-    assert!(!list.is_empty());
+    assert!(list.len() > 200, "{} contacts", list.len());
     for c in &list {
         assert!((c.normal.norm() - 1.0).abs() < 1e-12);
         assert!(c.normal_force >= 0.0 && c.overlap > 0.0);
     }
-    // Σ of listed contact forces on body k equals the per-body contact force sum
-    for k in [0usize, 10, 50] {
+    // Σ of listed contact forces on each body equals its per-body contact force sum
+    for k in 0..w.body_count() {
         let mut f = Vec3::ZERO;
         for c in &list {
             let on_other = c.normal * c.normal_force + c.tangential_force;
