@@ -46,6 +46,9 @@ const RANGES_PER_THREAD: usize = 1;
 /// since the dense pair forces (session 12, so 0.3 rather than 0.2); bodies at random (≈ 50 %)
 /// stay buffered.
 const CROSS_LIMIT: f64 = 0.3;
+/// Bodies closed together in the force pass, once all their pairs are in (`close_range`):
+/// their sums are still in cache, and the loops stay long enough to predict.
+const CLOSE_BLOCK: usize = 64;
 
 /// Safety margin of the separation skip (m): absolute part and part per metre of the pair's
 /// bounding radii (covers the rounding of the support values, ≈ 1e-16 relative).
@@ -1689,31 +1692,34 @@ impl World {
             self.profile.narrow_phase += (t1 - t0).as_secs_f64();
             self.profile.contact_law += (t2 - t1).as_secs_f64();
         } else if serial {
-            contact_force.fill(Vec3::ZERO);
-            contact_torque.fill(Vec3::ZERO);
-            for (((p, out), until), tr) in pairs
-                .iter_mut()
-                .zip(pair_force.iter_mut())
-                .zip(apart_until.iter_mut())
-                .zip(track.iter_mut())
-            {
-                // The gather of the profiled path adds the zeros of a pair that does not
-                // touch; skipping them gives the same bits, as a sum started at +0 never
-                // becomes −0 (x ± 0 = x for every other x).
-                if let Some(o) = ctx.pair(p, until, tr) {
-                    o.scatter(p.i as usize, p.j as usize, contact_force, contact_torque);
-                    // the force alone is kept, for the `contacts()` probe (touching pairs only)
-                    *out = o.force;
-                }
-            }
-            for (p, out) in wall_pairs.iter_mut().zip(wall_out.iter_mut()) {
-                let b = p.i as usize;
-                let o = ctx.wall(p);
-                contact_force[b] += o.force;
-                contact_torque[b] += o.torque;
-                out.force = o.force;
-            }
+            // one range over every body
+            let done = close_range(
+                &ctx,
+                &pass,
+                0,
+                Lists {
+                    pairs,
+                    pair_force,
+                    apart_until,
+                    track,
+                    wall_pairs,
+                    wall_out,
+                },
+                Sums {
+                    contact_force,
+                    contact_torque,
+                    force,
+                    torque,
+                    velocity: velocity_next,
+                    angular_velocity: angular_velocity_next,
+                },
+                Crossing::NONE,
+            );
+            std::mem::swap(velocity, velocity_next);
+            std::mem::swap(angular_velocity, angular_velocity_next);
+            // the fused pass is booked as narrow phase + law, its force sum included
             self.profile.narrow_phase += t0.elapsed().as_secs_f64();
+            return finish_check(done, &self.state);
         } else {
             let threads = rayon::current_num_threads();
             let starts = Starts {
@@ -2297,74 +2303,177 @@ fn ranged_pass(
         .zip(pieces(l.wall_out, &walls))
         .zip(per_body)
         .enumerate()
-        .map(|(c, ((((((pa, po), pu), pt), wp), wo), body))| {
-            let t0 = Instant::now();
-            let (((((cf, ct), f_out), t_out), v_out), w_out) = body;
-            let m = bodies[c];
-            cf.fill(Vec3::ZERO);
-            ct.fill(Vec3::ZERO);
-            // crossing pairs with the second body here: smaller first bodies, so they come first
-            for &s in &split.incoming[split.incoming_start[c]..split.incoming_start[c + 1]] {
-                let j = cross[s as usize].1 as usize - m;
-                let o = &cross_out[s as usize];
-                cf[j] += o.force;
-                ct[j] += o.torque_j;
-            }
-            // own pairs in list order, in runs between the crossing pairs with the first body
-            // here (their second bodies come later)
-            let mut from = 0;
-            let outgoing = slot[c]..slot[c + 1];
-            for (&(k, _), o) in cross[outgoing.clone()].iter().zip(&cross_out[outgoing]) {
-                let k = k as usize - at[c];
-                own_pairs(
+        .map(
+            |(c, ((((((pairs, pair_force), apart_until), track), wall_pairs), wall_out), body))| {
+                let t0 = Instant::now();
+                let (
+                    ((((contact_force, contact_torque), force), torque), velocity),
+                    angular_velocity,
+                ) = body;
+                let done = close_range(
                     ctx,
-                    m,
-                    &mut pa[from..k],
-                    &mut po[from..k],
-                    &mut pu[from..k],
-                    &mut pt[from..k],
-                    cf,
-                    ct,
+                    pass,
+                    bodies[c],
+                    Lists {
+                        pairs,
+                        pair_force,
+                        apart_until,
+                        track,
+                        wall_pairs,
+                        wall_out,
+                    },
+                    Sums {
+                        contact_force,
+                        contact_torque,
+                        force,
+                        torque,
+                        velocity,
+                        angular_velocity,
+                    },
+                    Crossing {
+                        cross,
+                        out: cross_out,
+                        incoming: &split.incoming
+                            [split.incoming_start[c]..split.incoming_start[c + 1]],
+                        outgoing: slot[c]..slot[c + 1],
+                    },
                 );
-                let i = pa[k].i as usize - m;
-                cf[i] -= o.force;
-                ct[i] += o.torque_i;
-                from = k + 1;
-            }
-            own_pairs(
-                ctx,
-                m,
-                &mut pa[from..],
-                &mut po[from..],
-                &mut pu[from..],
-                &mut pt[from..],
-                cf,
-                ct,
-            );
-            for (p, out) in wp.iter_mut().zip(wo) {
-                let b = p.i as usize - m;
-                let o = ctx.wall(p);
-                cf[b] += o.force;
-                ct[b] += o.torque;
-                out.force = o.force;
-            }
-            // every sum of this range is complete: close its bodies
-            let mut done = (usize::MAX, 0.0);
-            for (lb, (f, t)) in f_out.iter_mut().zip(t_out.iter_mut()).enumerate() {
-                let b = m + lb;
-                let (mut v, mut w) = (ctx.velocity[b], ctx.angular_velocity[b]);
-                let r = pass.finish(b, cf[lb], ct[lb], f, t, &mut v, &mut w);
-                v_out[lb] = v;
-                w_out[lb] = w;
-                done = (done.0.min(r.0), nan_max(done.1, r.1));
-            }
-            (done, t0.elapsed().as_secs_f64())
-        })
+                (done, t0.elapsed().as_secs_f64())
+            },
+        )
         .collect::<Vec<_>>();
     let done = ranges.iter().fold((usize::MAX, 0.0), |a, (b, _)| {
         (a.0.min(b.0), nan_max(a.1, b.1))
     });
     (done, ranges.into_iter().map(|(_, t)| t).collect())
+}
+
+/// The crossing pairs' results as one range of the ranged pass sees them.
+struct Crossing<'a> {
+    /// All crossing pairs, (pair index, second body), in list order, and their results.
+    cross: &'a [(u32, u32)],
+    out: &'a [PairOut],
+    /// Indices into `cross` of those whose second body lies in this range, in list order.
+    incoming: &'a [u32],
+    /// The run of `cross` whose first body lies in this range.
+    outgoing: std::ops::Range<usize>,
+}
+
+impl Crossing<'_> {
+    /// No crossing pairs (one range over all bodies).
+    const NONE: Crossing<'static> = Crossing {
+        cross: &[],
+        out: &[],
+        incoming: &[],
+        outgoing: 0..0,
+    };
+}
+
+/// The force pass of the bodies `m..m + sums.force.len()`, in blocks of `CLOSE_BLOCK`
+/// bodies: the incoming crossing results first (their first bodies are smaller), then per
+/// block the pairs whose first body lies in it, in list order (the outgoing crossing
+/// results at their places), its walls, and then its bodies are closed
+/// (`BodyPass::finish`, the kicked velocities into `sums`) while their data are in cache:
+/// every pair of a body lies at or before its block in the list. Each body sums the same
+/// terms in the same order as the one-thread scatter of all pairs and then all walls.
+fn close_range(
+    ctx: &Ctx,
+    pass: &BodyPass,
+    m: usize,
+    l: Lists,
+    sums: Sums,
+    crossing: Crossing,
+) -> (usize, f64) {
+    let Sums {
+        contact_force: cf,
+        contact_torque: ct,
+        force,
+        torque,
+        velocity,
+        angular_velocity,
+    } = sums;
+    let (at, wall_at) = (pass.first_start[m] as usize, pass.wall_start[m] as usize);
+    cf.fill(Vec3::ZERO);
+    ct.fill(Vec3::ZERO);
+    let cross = crossing.cross;
+    for &s in crossing.incoming {
+        let j = cross[s as usize].1 as usize - m;
+        let o = &crossing.out[s as usize];
+        cf[j] += o.force;
+        ct[j] += o.torque_j;
+    }
+    // the next outgoing crossing pair, as an index into this range's pairs
+    let mut out = crossing.outgoing.start;
+    let next_at = |out: usize| {
+        if out < crossing.outgoing.end {
+            cross[out].0 as usize - at
+        } else {
+            usize::MAX
+        }
+    };
+    let mut next = next_at(out);
+    let (mut k, mut kw) = (0, 0);
+    let mut done = (usize::MAX, 0.0);
+    let n = force.len();
+    for b0 in (0..n).step_by(CLOSE_BLOCK) {
+        let b1 = (b0 + CLOSE_BLOCK).min(n);
+        // the block's pairs, in runs between the outgoing crossing pairs
+        let end = pass.first_start[m + b1] as usize - at;
+        while k < end {
+            if k == next {
+                let o = &crossing.out[out];
+                let i = l.pairs[k].i as usize - m;
+                cf[i] -= o.force;
+                ct[i] += o.torque_i;
+                out += 1;
+                next = next_at(out);
+                k += 1;
+            } else {
+                let stop = end.min(next);
+                own_pairs(
+                    ctx,
+                    m,
+                    &mut l.pairs[k..stop],
+                    &mut l.pair_force[k..stop],
+                    &mut l.apart_until[k..stop],
+                    &mut l.track[k..stop],
+                    cf,
+                    ct,
+                );
+                k = stop;
+            }
+        }
+        let wall_end = pass.wall_start[m + b1] as usize - wall_at;
+        for (p, o_out) in l.wall_pairs[kw..wall_end]
+            .iter_mut()
+            .zip(&mut l.wall_out[kw..wall_end])
+        {
+            let b = p.i as usize - m;
+            let o = ctx.wall(p);
+            cf[b] += o.force;
+            ct[b] += o.torque;
+            o_out.force = o.force;
+        }
+        kw = wall_end;
+        // every term of the block's bodies is in: close them
+        for lb in b0..b1 {
+            let b = m + lb;
+            let (mut v, mut w) = (ctx.velocity[b], ctx.angular_velocity[b]);
+            let r = pass.finish(
+                b,
+                cf[lb],
+                ct[lb],
+                &mut force[lb],
+                &mut torque[lb],
+                &mut v,
+                &mut w,
+            );
+            velocity[lb] = v;
+            angular_velocity[lb] = w;
+            done = (done.0.min(r.0), nan_max(done.1, r.1));
+        }
+    }
+    done
 }
 
 /// Pairs whose bodies both lie in the range starting at body `m`: evaluated and scattered
