@@ -2,7 +2,8 @@
 //!
 //! - acceleration traces of chosen bodies (recorded every step only for the listed bodies);
 //! - per-body contact force sums (a by-product of the force summation, read at will);
-//! - the contact list with normals and forces (built on request from the contact history).
+//! - the contact list with normals and forces (built on request from the contact history;
+//!   the tangential forces of body pairs only when the force passes are asked to keep them).
 
 use crate::math::Vec3;
 use serde::{Deserialize, Serialize};
@@ -42,8 +43,9 @@ pub struct ContactRecord {
     pub overlap: f64,
     /// Normal force magnitude (N).
     pub normal_force: f64,
-    /// Tangential force on `other` (N).
-    pub tangential_force: Vec3,
+    /// Tangential force on `other` (N), where the last force pass kept it (body pairs only with
+    /// `World::record_contact_forces`).
+    pub tangential_force: Option<Vec3>,
 }
 
 /// Wall-clock time per pipeline stage (s), accumulated like LAMMPS's timing breakdown.

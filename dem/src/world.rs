@@ -262,6 +262,11 @@ struct Scratch {
     apart_until: Vec<f64>,
     /// Per listed pair: the common-plane reuse record of a touching polyhedron pair.
     track: Vec<Track>,
+    /// Whether `pair_force` holds the forces of the last force pass (every path but the
+    /// one-thread and ranged ones without `World::record_contact_forces` writes them), and
+    /// whether `wall_out` does (every pass writes it; a restore without sums clears both).
+    pair_forces_current: bool,
+    wall_forces_current: bool,
     /// Reused and searched evaluations of the records dropped so far.
     reuse_counts: [u64; 2],
     /// Body ranges of the parallel force pass (rebuilt with the lists or the thread count).
@@ -337,6 +342,8 @@ pub struct World {
     prepared: bool,
     needs_rebuild: bool,
     profiling: bool,
+    /// See [`World::record_contact_forces`].
+    record_forces: bool,
     /// See [`World::set_plane_reuse`].
     plane_reuse: bool,
     profile: Profile,
@@ -796,6 +803,7 @@ impl World {
             prepared: false,
             needs_rebuild: true,
             profiling: false,
+            record_forces: false,
             plane_reuse: true,
             profile: Profile::default(),
             traced: Vec::new(),
@@ -1227,6 +1235,8 @@ impl World {
                 s.pair_force.fill(Vec3::ZERO);
                 s.pair_torque.fill([Vec3::ZERO; 2]);
                 s.wall_out.fill(WallOut::default());
+                s.pair_forces_current = false;
+                s.wall_forces_current = false;
                 return Ok(());
             }
             // The per-body contact sums (`contact_force`, `contact_torque`) live in the
@@ -1336,6 +1346,15 @@ impl World {
         s.track.iter().fold(s.reuse_counts, |c, t| {
             [c[0] + t.reused as u64, c[1] + t.searched as u64]
         })
+    }
+
+    /// Keeps the force of every touching body pair from each force pass, for the tangential
+    /// forces of [`World::contacts`] (results are unchanged). Off by default: the one-thread
+    /// and ranged passes then write no per-pair output (storing it costs about 5 % of a sphere
+    /// step), and the list reports the normal forces of body pairs only. Wall contacts always
+    /// carry their tangential force (their results are kept anyway).
+    pub fn record_contact_forces(&mut self, on: bool) {
+        self.record_forces = on;
     }
 
     /// Turns on the split narrow-phase / contact-law timing (results are unchanged).
@@ -1704,6 +1723,7 @@ impl World {
                     track,
                     wall_pairs,
                     wall_out,
+                    record: self.record_forces,
                 },
                 Sums {
                     contact_force,
@@ -1719,6 +1739,8 @@ impl World {
             std::mem::swap(angular_velocity, angular_velocity_next);
             // the fused pass is booked as narrow phase + law, its force sum included
             self.profile.narrow_phase += t0.elapsed().as_secs_f64();
+            self.scratch.pair_forces_current = self.record_forces;
+            self.scratch.wall_forces_current = true;
             return finish_check(done, &self.state);
         } else {
             let threads = rayon::current_num_threads();
@@ -1749,6 +1771,7 @@ impl World {
                         track,
                         wall_pairs,
                         wall_out,
+                        record: self.record_forces,
                     },
                     Sums {
                         contact_force,
@@ -1767,6 +1790,8 @@ impl World {
                 // the fused pass is booked as narrow phase + law, its force sum included
                 self.profile.narrow_phase += t0.elapsed().as_secs_f64();
                 self.profile.ranged_passes += 1;
+                self.scratch.pair_forces_current = self.record_forces;
+                self.scratch.wall_forces_current = true;
                 return finish_check(done, &self.state);
             }
             // too many pairs cross the ranges: every pair to the buffer, gathered per body
@@ -1831,6 +1856,8 @@ impl World {
                 |a, b| (a.0.min(b.0), nan_max(a.1, b.1)),
             );
         self.profile.force_sum += t3.elapsed().as_secs_f64();
+        self.scratch.pair_forces_current = true;
+        self.scratch.wall_forces_current = true;
         finish_check((bad, vmax2), &self.state)
     }
 
@@ -2002,7 +2029,9 @@ impl World {
 
     /// Active contacts with normals, points and forces (built on request: the geometry is
     /// re-evaluated from the current configuration on copies of the histories, so the probe
-    /// costs nothing while it is not called and never changes the run).
+    /// costs nothing while it is not called and never changes the run). The tangential forces
+    /// are those of the last force pass where it kept them (body pairs: only with
+    /// [`World::record_contact_forces`]; none after a restore without sums), else `None`.
     pub fn contacts(&self) -> Vec<ContactRecord> {
         let mut out = Vec::new();
         if !self.prepared || self.scratch.rotation.len() != self.props.len() {
@@ -2025,6 +2054,7 @@ impl World {
             dt: 0.0,
         };
         let s = &self.scratch;
+        let tangential = |f: Vec3, n: Vec3, kept: bool| kept.then(|| f - n * f.dot(n));
         for (k, pc) in st.pairs.iter().enumerate() {
             if pc.history.overlap > 0.0 {
                 let mut h = pc.history;
@@ -2037,7 +2067,7 @@ impl World {
                         point: g.point,
                         overlap: pc.history.overlap,
                         normal_force: pc.history.normal_force,
-                        tangential_force: f - g.normal * f.dot(g.normal),
+                        tangential_force: tangential(f, g.normal, s.pair_forces_current),
                     });
                 }
             }
@@ -2053,7 +2083,7 @@ impl World {
                         point: g.point,
                         overlap: pc.history.overlap,
                         normal_force: pc.history.normal_force,
-                        tangential_force: f - g.normal * f.dot(g.normal),
+                        tangential_force: tangential(f, g.normal, s.wall_forces_current),
                     });
                 }
             }
@@ -2209,11 +2239,14 @@ impl Drop for KeepAwake {
 /// The per-pair lists of one force pass, cut together into ranges.
 struct Lists<'a> {
     pairs: &'a mut [PairContact],
+    /// Written only when `record` (the buffered path reads its own copy).
     pair_force: &'a mut [Vec3],
     apart_until: &'a mut [f64],
     track: &'a mut [Track],
     wall_pairs: &'a mut [PairContact],
     wall_out: &'a mut [WallOut],
+    /// Store the forces of the touching pairs in `pair_force`, for `World::contacts`.
+    record: bool,
 }
 
 /// The per-body outputs of the ranged pass, cut together into ranges: contact sums, total
@@ -2241,6 +2274,7 @@ fn ranged_pass(
     sums: Sums,
 ) -> ((usize, f64), Vec<f64>) {
     let cross = &split.cross;
+    let record = l.record;
     if !cross.is_empty() {
         // pieces of equal crossing count: piece q holds crossing pairs slots[q]..slots[q + 1],
         // which lie in the listed pairs from[q]..from[q + 1]
@@ -2263,7 +2297,9 @@ fn ranged_pass(
                     let k = k as usize - from[q];
                     *o = match ctx.pair(&mut pa[k], &mut pu[k], &mut pt[k]) {
                         Some(r) => {
-                            po[k] = r.force;
+                            if record {
+                                po[k] = r.force;
+                            }
                             r
                         }
                         None => PairOut::default(),
@@ -2321,6 +2357,7 @@ fn ranged_pass(
                         track,
                         wall_pairs,
                         wall_out,
+                        record,
                     },
                     Sums {
                         contact_force,
@@ -2380,7 +2417,7 @@ fn close_range(
     ctx: &Ctx,
     pass: &BodyPass,
     m: usize,
-    l: Lists,
+    mut l: Lists,
     sums: Sums,
     crossing: Crossing,
 ) -> (usize, f64) {
@@ -2430,16 +2467,7 @@ fn close_range(
                 k += 1;
             } else {
                 let stop = end.min(next);
-                own_pairs(
-                    ctx,
-                    m,
-                    &mut l.pairs[k..stop],
-                    &mut l.pair_force[k..stop],
-                    &mut l.apart_until[k..stop],
-                    &mut l.track[k..stop],
-                    cf,
-                    ct,
-                );
+                own_pairs(ctx, m, &mut l, k..stop, cf, ct);
                 k = stop;
             }
         }
@@ -2476,24 +2504,27 @@ fn close_range(
     done
 }
 
-/// Pairs whose bodies both lie in the range starting at body `m`: evaluated and scattered
-/// into its contact sums `cf`, `ct`, in list order.
-#[allow(clippy::too_many_arguments)]
+/// The pairs `run` of `l`, whose bodies both lie in the range starting at body `m`:
+/// evaluated and scattered into its contact sums `cf`, `ct`, in list order; with `l.record`
+/// the force of each touching pair is stored.
 #[inline(always)]
 fn own_pairs(
     ctx: &Ctx,
     m: usize,
-    pairs: &mut [PairContact],
-    out: &mut [Vec3],
-    apart_until: &mut [f64],
-    track: &mut [Track],
+    l: &mut Lists,
+    run: std::ops::Range<usize>,
     cf: &mut [Vec3],
     ct: &mut [Vec3],
 ) {
-    for (((p, out), until), tr) in pairs.iter_mut().zip(out).zip(apart_until).zip(track) {
+    let pairs = l.pairs[run.clone()].iter_mut();
+    let out = l.pair_force[run.clone()].iter_mut();
+    let skip = l.apart_until[run.clone()].iter_mut().zip(&mut l.track[run]);
+    for ((p, out), (until, tr)) in pairs.zip(out).zip(skip) {
         if let Some(o) = ctx.pair(p, until, tr) {
             o.scatter(p.i as usize - m, p.j as usize - m, cf, ct);
-            *out = o.force;
+            if l.record {
+                *out = o.force;
+            }
         }
     }
 }

@@ -74,9 +74,11 @@ fn contact_force_is_valid_after_restore() {
 #[test]
 fn restore_for_stepping_continues_exactly_and_reads_no_stale_sums() {
     let mut w = settled_scene();
+    w.record_contact_forces(true);
     let n = w.body_count();
     let saved = w.clone_state();
     w.run(300).unwrap();
+    assert!(w.contacts().iter().all(|c| c.tangential_force.is_some()));
     let after = w.clone_state();
     let sums: Vec<Vec3> = (0..n).map(|b| w.contact_force(b)).collect();
     assert!(sums.iter().any(|f| f.norm() > 0.0));
@@ -87,10 +89,7 @@ fn restore_for_stepping_continues_exactly_and_reads_no_stale_sums() {
         assert_eq!(w.contact_force(b), Vec3::ZERO, "body {b}: stale sum");
         assert_eq!(w.contact_torque(b), Vec3::ZERO, "body {b}: stale sum");
     }
-    assert!(w
-        .contacts()
-        .iter()
-        .all(|c| c.tangential_force == Vec3::ZERO));
+    assert!(w.contacts().iter().all(|c| c.tangential_force.is_none()));
     // ... and run again: the same trajectory, sums included, bit for bit
     w.run(300).unwrap();
     assert_eq!(w.state(), &after);

@@ -18,7 +18,12 @@ fn wall_support(s: &mut Sim) -> f64 {
         .contacts()
         .iter()
         .filter(|c| matches!(c.other, dem::Counterpart::Wall(_)))
-        .map(|c| -(c.normal_force * c.normal.z + c.tangential_force.z))
+        .map(|c| {
+            let t = c
+                .tangential_force
+                .expect("wall contacts keep their tangential force");
+            -(c.normal_force * c.normal.z + t.z)
+        })
         .sum()
 }
 use std::path::Path;
