@@ -1350,7 +1350,7 @@ impl World {
 
     /// Keeps the force of every touching body pair from each force pass, for the tangential
     /// forces of [`World::contacts`] (results are unchanged). Off by default: the one-thread
-    /// and ranged passes then write no per-pair output (storing it costs about 5 % of a sphere
+    /// and ranged passes then write no per-pair output (storing it costs about 3 % of a sphere
     /// step), and the list reports the normal forces of body pairs only. Wall contacts always
     /// carry their tangential force (their results are kept anyway).
     pub fn record_contact_forces(&mut self, on: bool) {
