@@ -239,8 +239,8 @@ struct WallOut {
 struct Scratch {
     rotation: Vec<Mat3>,
     /// Per listed pair: the force on its second body at the last evaluation (N; touching pairs
-    /// only), for the `contacts()` probe and the buffered gather. Dense, so that the paths that
-    /// scatter write 24 bytes per pair, not a whole `PairOut`.
+    /// only), for the buffered gather and, where `pair_forces_current` says so, the
+    /// `contacts()` probe (the paths that scatter write it only while recording).
     pair_force: Vec<Vec3>,
     /// Per listed pair: the torques on its first and second body (N·m); written and read by
     /// the buffered path only.
