@@ -1710,46 +1710,15 @@ impl World {
             let t2 = Instant::now();
             self.profile.narrow_phase += (t1 - t0).as_secs_f64();
             self.profile.contact_law += (t2 - t1).as_secs_f64();
-        } else if serial {
-            // one range over every body
-            let done = close_range(
-                &ctx,
-                &pass,
-                0,
-                Lists {
-                    pairs,
-                    pair_force,
-                    apart_until,
-                    track,
-                    wall_pairs,
-                    wall_out,
-                    record: self.record_forces,
-                },
-                Sums {
-                    contact_force,
-                    contact_torque,
-                    force,
-                    torque,
-                    velocity: velocity_next,
-                    angular_velocity: angular_velocity_next,
-                },
-                Crossing::NONE,
-            );
-            std::mem::swap(velocity, velocity_next);
-            std::mem::swap(angular_velocity, angular_velocity_next);
-            // the fused pass is booked as narrow phase + law, its force sum included
-            self.profile.narrow_phase += t0.elapsed().as_secs_f64();
-            self.scratch.pair_forces_current = self.record_forces;
-            self.scratch.wall_forces_current = true;
-            return finish_check(done, &self.state);
         } else {
+            // several threads: ranges over the bodies, unless too many pairs cross them
             let threads = rayon::current_num_threads();
             let starts = Starts {
                 first: first_start,
                 second: second_start,
                 wall: wall_start,
             };
-            if split.threads != threads {
+            if !serial && split.threads != threads {
                 split.refresh(
                     threads,
                     threads * RANGES_PER_THREAD,
@@ -1758,38 +1727,39 @@ impl World {
                 );
                 cross_out.resize(split.cross.len(), PairOut::default());
             }
-            if split.cross.len() as f64 <= CROSS_LIMIT * pairs.len() as f64 {
-                let (done, seconds) = ranged_pass(
-                    &ctx,
-                    &pass,
-                    split,
-                    cross_out,
-                    Lists {
-                        pairs,
-                        pair_force,
-                        apart_until,
-                        track,
-                        wall_pairs,
-                        wall_out,
-                        record: self.record_forces,
-                    },
-                    Sums {
-                        contact_force,
-                        contact_torque,
-                        force,
-                        torque,
-                        velocity: velocity_next,
-                        angular_velocity: angular_velocity_next,
-                    },
-                );
-                split.observe(&seconds, starts, pairs.iter().map(|p| (p.i, p.j)));
-                cross_out.resize(split.cross.len(), PairOut::default());
-                // the kicked velocities were written beside the ones the pairs read
+            if serial || split.cross.len() as f64 <= CROSS_LIMIT * pairs.len() as f64 {
+                let lists = Lists {
+                    pairs,
+                    pair_force,
+                    apart_until,
+                    track,
+                    wall_pairs,
+                    wall_out,
+                    record: self.record_forces,
+                };
+                // the kicked velocities are written beside the ones the pairs read
+                let sums = Sums {
+                    contact_force,
+                    contact_torque,
+                    force,
+                    torque,
+                    velocity: velocity_next,
+                    angular_velocity: angular_velocity_next,
+                };
+                let done = if serial {
+                    // one range over every body
+                    close_range(&ctx, &pass, 0, lists, sums, Crossing::NONE)
+                } else {
+                    let (done, seconds) = ranged_pass(&ctx, &pass, split, cross_out, lists, sums);
+                    split.observe(&seconds, starts, pairs.iter().map(|p| (p.i, p.j)));
+                    cross_out.resize(split.cross.len(), PairOut::default());
+                    self.profile.ranged_passes += 1;
+                    done
+                };
                 std::mem::swap(velocity, velocity_next);
                 std::mem::swap(angular_velocity, angular_velocity_next);
                 // the fused pass is booked as narrow phase + law, its force sum included
                 self.profile.narrow_phase += t0.elapsed().as_secs_f64();
-                self.profile.ranged_passes += 1;
                 self.scratch.pair_forces_current = self.record_forces;
                 self.scratch.wall_forces_current = true;
                 return finish_check(done, &self.state);

@@ -4,8 +4,8 @@
 mod common;
 
 use dem::{
-    BodySpec, ContactParams, ContactTable, Counterpart, ParticleKind, Shape, SimConfig, Vec3, Wall,
-    World,
+    BodySpec, ContactParams, ContactRecord, ContactTable, Counterpart, ParticleKind, Shape,
+    SimConfig, Vec3, Wall, World,
 };
 
 fn scene() -> World {
@@ -68,10 +68,14 @@ fn contact_list_reports_unit_normals_and_balances_each_body() {
         assert!((c.normal.norm() - 1.0).abs() < 1e-12);
         assert!(c.normal_force >= 0.0 && c.overlap > 0.0);
     }
-    // Σ of listed contact forces on each body equals its per-body contact force sum
+    assert_balanced(&w, &list);
+}
+
+/// Σ of the listed contact forces on each body equals its per-body contact force sum.
+fn assert_balanced(w: &World, list: &[ContactRecord]) {
     for k in 0..w.body_count() {
         let mut f = Vec3::ZERO;
-        for c in &list {
+        for c in list {
             let on_other = c.normal * c.normal_force + c.tangential_force.unwrap();
             if c.body == k {
                 f -= on_other;
@@ -134,20 +138,5 @@ fn recorded_forces_of_the_ranged_pass_match_one_thread() {
         .filter(|c| c.tangential_force.unwrap().norm() > 1e-3 * c.normal_force)
         .count();
     assert!(sliding > 500, "{sliding} contacts with a tangential force");
-    for k in 0..two.body_count() {
-        let mut f = Vec3::ZERO;
-        for c in &b {
-            let on_other = c.normal * c.normal_force + c.tangential_force.unwrap();
-            if c.body == k {
-                f -= on_other;
-            }
-            if c.other == Counterpart::Body(k) {
-                f += on_other;
-            }
-        }
-        assert!(
-            (f - two.contact_force(k)).norm() < 1e-9 * (1.0 + f.norm()),
-            "body {k}"
-        );
-    }
+    assert_balanced(&two, &b);
 }
