@@ -1710,6 +1710,31 @@ impl World {
             let t2 = Instant::now();
             self.profile.narrow_phase += (t1 - t0).as_secs_f64();
             self.profile.contact_law += (t2 - t1).as_secs_f64();
+        } else if serial && !ctx.spheres_only {
+            // polyhedra on one thread: every pair and wall, then the closing pass below, in
+            // place (closing in blocks between the expensive polyhedron pairs, as the spheres
+            // are closed, measured ≈ 3 % slower here)
+            contact_force.fill(Vec3::ZERO);
+            contact_torque.fill(Vec3::ZERO);
+            let mut lists = Lists {
+                pairs,
+                pair_force,
+                apart_until,
+                track,
+                wall_pairs,
+                wall_out,
+                record: self.record_forces,
+            };
+            let n = lists.pairs.len();
+            own_pairs(&ctx, 0, &mut lists, 0..n, contact_force, contact_torque);
+            for (p, out) in lists.wall_pairs.iter_mut().zip(lists.wall_out.iter_mut()) {
+                let b = p.i as usize;
+                let o = ctx.wall(p);
+                contact_force[b] += o.force;
+                contact_torque[b] += o.torque;
+                out.force = o.force;
+            }
+            self.profile.narrow_phase += t0.elapsed().as_secs_f64();
         } else {
             // several threads: ranges over the bodies, unless too many pairs cross them
             let threads = rayon::current_num_threads();
@@ -1826,7 +1851,7 @@ impl World {
                 |a, b| (a.0.min(b.0), nan_max(a.1, b.1)),
             );
         self.profile.force_sum += t3.elapsed().as_secs_f64();
-        self.scratch.pair_forces_current = true;
+        self.scratch.pair_forces_current = gathered || self.profiling || self.record_forces;
         self.scratch.wall_forces_current = true;
         finish_check((bad, vmax2), &self.state)
     }
