@@ -1710,12 +1710,7 @@ impl World {
             let t2 = Instant::now();
             self.profile.narrow_phase += (t1 - t0).as_secs_f64();
             self.profile.contact_law += (t2 - t1).as_secs_f64();
-        } else if serial && !ctx.spheres_only {
-            // polyhedra on one thread: every pair and wall, then the closing pass below, in
-            // place (closing in blocks between the expensive polyhedron pairs, as the spheres
-            // are closed, measured ≈ 3 % slower here)
-            contact_force.fill(Vec3::ZERO);
-            contact_torque.fill(Vec3::ZERO);
+        } else {
             let mut lists = Lists {
                 pairs,
                 pair_force,
@@ -1725,92 +1720,92 @@ impl World {
                 wall_out,
                 record: self.record_forces,
             };
-            let n = lists.pairs.len();
-            own_pairs(&ctx, 0, &mut lists, 0..n, contact_force, contact_torque);
-            for (p, out) in lists.wall_pairs.iter_mut().zip(lists.wall_out.iter_mut()) {
-                let b = p.i as usize;
-                let o = ctx.wall(p);
-                contact_force[b] += o.force;
-                contact_torque[b] += o.torque;
-                out.force = o.force;
-            }
-            self.profile.narrow_phase += t0.elapsed().as_secs_f64();
-        } else {
-            // several threads: ranges over the bodies, unless too many pairs cross them
-            let threads = rayon::current_num_threads();
-            let starts = Starts {
-                first: first_start,
-                second: second_start,
-                wall: wall_start,
-            };
-            if !serial && split.threads != threads {
-                split.refresh(
-                    threads,
-                    threads * RANGES_PER_THREAD,
-                    starts,
-                    pairs.iter().map(|p| (p.i, p.j)),
-                );
-                cross_out.resize(split.cross.len(), PairOut::default());
-            }
-            if serial || split.cross.len() as f64 <= CROSS_LIMIT * pairs.len() as f64 {
-                let lists = Lists {
-                    pairs,
-                    pair_force,
-                    apart_until,
-                    track,
-                    wall_pairs,
-                    wall_out,
-                    record: self.record_forces,
-                };
-                // the kicked velocities are written beside the ones the pairs read
-                let sums = Sums {
-                    contact_force,
-                    contact_torque,
-                    force,
-                    torque,
-                    velocity: velocity_next,
-                    angular_velocity: angular_velocity_next,
-                };
-                let done = if serial {
-                    // one range over every body
-                    close_range(&ctx, &pass, 0, lists, sums, Crossing::NONE)
-                } else {
-                    let (done, seconds) = ranged_pass(&ctx, &pass, split, cross_out, lists, sums);
-                    split.observe(&seconds, starts, pairs.iter().map(|p| (p.i, p.j)));
-                    cross_out.resize(split.cross.len(), PairOut::default());
-                    self.profile.ranged_passes += 1;
-                    done
-                };
-                std::mem::swap(velocity, velocity_next);
-                std::mem::swap(angular_velocity, angular_velocity_next);
-                // the fused pass is booked as narrow phase + law, its force sum included
+            if serial && !ctx.spheres_only {
+                // polyhedra on one thread: every pair and wall, then the closing pass below, in
+                // place (closing in blocks between the expensive polyhedron pairs, as the
+                // spheres are closed, measured ≈ 3 % slower here)
+                contact_force.fill(Vec3::ZERO);
+                contact_torque.fill(Vec3::ZERO);
+                let n = lists.pairs.len();
+                own_pairs(&ctx, 0, &mut lists, 0..n, contact_force, contact_torque);
+                for (p, out) in lists.wall_pairs.iter_mut().zip(lists.wall_out.iter_mut()) {
+                    let b = p.i as usize;
+                    let o = ctx.wall(p);
+                    contact_force[b] += o.force;
+                    contact_torque[b] += o.torque;
+                    out.force = o.force;
+                }
                 self.profile.narrow_phase += t0.elapsed().as_secs_f64();
-                self.scratch.pair_forces_current = self.record_forces;
-                self.scratch.wall_forces_current = true;
-                return finish_check(done, &self.state);
+            } else {
+                // ranges over the bodies (one on one thread), unless too many pairs cross them
+                let threads = rayon::current_num_threads();
+                let starts = Starts {
+                    first: first_start,
+                    second: second_start,
+                    wall: wall_start,
+                };
+                if !serial && split.threads != threads {
+                    split.refresh(
+                        threads,
+                        threads * RANGES_PER_THREAD,
+                        starts,
+                        lists.pairs.iter().map(|p| (p.i, p.j)),
+                    );
+                    cross_out.resize(split.cross.len(), PairOut::default());
+                }
+                if serial || split.cross.len() as f64 <= CROSS_LIMIT * lists.pairs.len() as f64 {
+                    // the kicked velocities are written beside the ones the pairs read
+                    let sums = Sums {
+                        contact_force,
+                        contact_torque,
+                        force,
+                        torque,
+                        velocity: velocity_next,
+                        angular_velocity: angular_velocity_next,
+                    };
+                    let done = if serial {
+                        close_range(&ctx, &pass, 0, lists, sums, Crossing::NONE)
+                    } else {
+                        let (done, seconds) =
+                            ranged_pass(&ctx, &pass, split, cross_out, lists, sums);
+                        split.observe(&seconds, starts, pairs.iter().map(|p| (p.i, p.j)));
+                        cross_out.resize(split.cross.len(), PairOut::default());
+                        self.profile.ranged_passes += 1;
+                        done
+                    };
+                    std::mem::swap(velocity, velocity_next);
+                    std::mem::swap(angular_velocity, angular_velocity_next);
+                    // the fused pass is booked as narrow phase + law, its force sum included
+                    self.profile.narrow_phase += t0.elapsed().as_secs_f64();
+                    self.scratch.pair_forces_current = self.record_forces;
+                    self.scratch.wall_forces_current = true;
+                    return finish_check(done, &self.state);
+                }
+                // too many pairs cross the ranges: every pair to the buffer, gathered per body
+                buffered = true;
+                self.profile.buffered_passes += 1;
+                lists
+                    .pairs
+                    .par_iter_mut()
+                    .zip(lists.pair_force.par_iter_mut())
+                    .zip(pair_torque.par_iter_mut())
+                    .zip(lists.apart_until.par_iter_mut())
+                    .zip(lists.track.par_iter_mut())
+                    .with_min_len(PAR_MIN_LEN)
+                    .for_each(|((((p, f), t), until), tr)| {
+                        let o = ctx.pair(p, until, tr).unwrap_or_default();
+                        *f = o.force;
+                        *t = [o.torque_i, o.torque_j];
+                    });
+                lists
+                    .wall_pairs
+                    .par_iter_mut()
+                    .zip(lists.wall_out.par_iter_mut())
+                    .with_min_len(PAR_MIN_LEN)
+                    .for_each(|(p, out)| *out = ctx.wall(p));
+                // without split timing the pair pass is booked as narrow phase + law together
+                self.profile.narrow_phase += t0.elapsed().as_secs_f64();
             }
-            // too many pairs cross the ranges: every pair to the buffer, gathered per body
-            buffered = true;
-            self.profile.buffered_passes += 1;
-            pairs
-                .par_iter_mut()
-                .zip(pair_force.par_iter_mut())
-                .zip(pair_torque.par_iter_mut())
-                .zip(apart_until.par_iter_mut())
-                .zip(track.par_iter_mut())
-                .with_min_len(PAR_MIN_LEN)
-                .for_each(|((((p, f), t), until), tr)| {
-                    let o = ctx.pair(p, until, tr).unwrap_or_default();
-                    *f = o.force;
-                    *t = [o.torque_i, o.torque_j];
-                });
-            wall_pairs
-                .par_iter_mut()
-                .zip(wall_out.par_iter_mut())
-                .with_min_len(PAR_MIN_LEN)
-                .for_each(|(p, out)| *out = ctx.wall(p));
-            // without split timing the pair pass is booked as narrow phase + law together
-            self.profile.narrow_phase += t0.elapsed().as_secs_f64();
         }
         let t3 = Instant::now();
         let gathered = buffered || (self.profiling && !serial);
