@@ -1232,9 +1232,8 @@ impl World {
                 let s = &mut self.scratch;
                 s.contact_force.fill(Vec3::ZERO);
                 s.contact_torque.fill(Vec3::ZERO);
-                s.pair_force.fill(Vec3::ZERO);
-                s.pair_torque.fill([Vec3::ZERO; 2]);
-                s.wall_out.fill(WallOut::default());
+                // the per-pair results are stale too: `contacts()` no longer reads them, and
+                // every pass that reads them writes them first
                 s.pair_forces_current = false;
                 s.wall_forces_current = false;
                 return Ok(());
@@ -1726,15 +1725,9 @@ impl World {
                 // spheres are closed, measured ≈ 3 % slower here)
                 contact_force.fill(Vec3::ZERO);
                 contact_torque.fill(Vec3::ZERO);
-                let n = lists.pairs.len();
+                let (n, nw) = (lists.pairs.len(), lists.wall_pairs.len());
                 own_pairs(&ctx, 0, &mut lists, 0..n, contact_force, contact_torque);
-                for (p, out) in lists.wall_pairs.iter_mut().zip(lists.wall_out.iter_mut()) {
-                    let b = p.i as usize;
-                    let o = ctx.wall(p);
-                    contact_force[b] += o.force;
-                    contact_torque[b] += o.torque;
-                    out.force = o.force;
-                }
+                own_walls(&ctx, 0, &mut lists, 0..nw, contact_force, contact_torque);
                 self.profile.narrow_phase += t0.elapsed().as_secs_f64();
             } else {
                 // ranges over the bodies (one on one thread), unless too many pairs cross them
@@ -2229,7 +2222,8 @@ impl Drop for KeepAwake {
 /// The per-pair lists of one force pass, cut together into ranges.
 struct Lists<'a> {
     pairs: &'a mut [PairContact],
-    /// Written only when `record` (the buffered path reads its own copy).
+    /// Written by the scattering passes only when `record`; the buffered pass always writes
+    /// it, for its gather.
     pair_force: &'a mut [Vec3],
     apart_until: &'a mut [f64],
     track: &'a mut [Track],
@@ -2462,16 +2456,7 @@ fn close_range(
             }
         }
         let wall_end = pass.wall_start[m + b1] as usize - wall_at;
-        for (p, o_out) in l.wall_pairs[kw..wall_end]
-            .iter_mut()
-            .zip(&mut l.wall_out[kw..wall_end])
-        {
-            let b = p.i as usize - m;
-            let o = ctx.wall(p);
-            cf[b] += o.force;
-            ct[b] += o.torque;
-            o_out.force = o.force;
-        }
+        own_walls(ctx, m, &mut l, kw..wall_end, cf, ct);
         kw = wall_end;
         // every term of the block's bodies is in: close them
         for lb in b0..b1 {
@@ -2509,13 +2494,35 @@ fn own_pairs(
     let pairs = l.pairs[run.clone()].iter_mut();
     let out = l.pair_force[run.clone()].iter_mut();
     let skip = l.apart_until[run.clone()].iter_mut().zip(&mut l.track[run]);
+    let record = l.record;
     for ((p, out), (until, tr)) in pairs.zip(out).zip(skip) {
         if let Some(o) = ctx.pair(p, until, tr) {
             o.scatter(p.i as usize - m, p.j as usize - m, cf, ct);
-            if l.record {
+            if record {
                 *out = o.force;
             }
         }
+    }
+}
+
+/// The wall pairs `run` of `l`, whose bodies lie in the range starting at body `m`: evaluated
+/// and added to its contact sums `cf`, `ct`, in list order, their results kept in `wall_out`.
+#[inline]
+fn own_walls(
+    ctx: &Ctx,
+    m: usize,
+    l: &mut Lists,
+    run: std::ops::Range<usize>,
+    cf: &mut [Vec3],
+    ct: &mut [Vec3],
+) {
+    let walls = l.wall_pairs[run.clone()].iter_mut();
+    for (p, out) in walls.zip(&mut l.wall_out[run]) {
+        let b = p.i as usize - m;
+        let o = ctx.wall(p);
+        cf[b] += o.force;
+        ct[b] += o.torque;
+        out.force = o.force;
     }
 }
 
