@@ -61,9 +61,14 @@ fn main() {
             w.set_velocity(b, v, om).unwrap();
         }
         // QB_ORDER=morton|random: the same packing with the bodies renumbered along a Morton
-        // curve of their cells (or at random), to measure what memory order costs
+        // curve of their cells (or at random), to measure what memory order costs; the
+        // engine's own spatial sort is off then (and with QB_SORT=0), or it would undo it
         if let Ok(order) = std::env::var("QB_ORDER") {
             w = renumbered(w, &order);
+            w.set_sort_every(0);
+        }
+        if std::env::var("QB_SORT").is_ok_and(|v| v == "0") {
+            w.set_sort_every(0);
         }
         w.initialize().unwrap();
         // QB_PROFILE=1: split narrow-phase / contact-law timing (must not change the hash)

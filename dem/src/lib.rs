@@ -47,4 +47,4 @@ pub use narrow_phase::ContactGeometry;
 pub use pour::{pour_into_box, settle, ParticleKind, PourSpec, Rng, SettleReport, SettleSpec};
 pub use probes::{AccelerationSample, ContactRecord, Counterpart, Profile};
 pub use shape::{ConvexPolyhedron, MassProperties, Shape};
-pub use world::{spatial_order, Energy, PairContact, SimConfig, State, World};
+pub use world::{spatial_order, Energy, PairContact, SimConfig, State, StateV1, World};

@@ -65,6 +65,8 @@ pub struct Profile {
     pub steps: u64,
     /// Number of Verlet-list rebuilds.
     pub rebuilds: u64,
+    /// Number of spatial sorts of the bodies in memory (`SimConfig::sort_every`).
+    pub sorts: u64,
     /// Parallel force passes over body ranges (few pairs crossing the ranges; no gather).
     pub ranged_passes: u64,
     /// Parallel force passes through the per-pair buffer, gathered per body.

@@ -75,12 +75,17 @@ pub struct SimConfig {
     pub initial_overlap_limit: f64,
     /// Bodies with a bounding radius above this (m) are "large" for the broad phase.
     pub large_body_radius: f64,
+    /// The bodies are laid out again in memory along a Morton curve of their centroids at the
+    /// first list build this many steps after the last such sort (and at the first build of
+    /// all); 0 = never. Body ids do not change. Bodies that touch then sit near in memory, as
+    /// LAMMPS sorts its atoms (`atom_modify sort`, every 1000 steps by default).
+    pub sort_every: u64,
 }
 
 impl Default for SimConfig {
     /// Δt = 1e-5 s (parameters.md §5), g = 9.81 m/s² downwards (−z), no local damping,
     /// skin 5 mm, safety 0.5, speed limit 50 m/s, initial overlap ≤ 5 % of the radius,
-    /// large bodies above 0.2 m bounding radius.
+    /// large bodies above 0.2 m bounding radius, bodies sorted in space every 1000 steps.
     fn default() -> Self {
         SimConfig {
             time_step: 1e-5,
@@ -91,6 +96,7 @@ impl Default for SimConfig {
             speed_limit: 50.0,
             initial_overlap_limit: 0.05,
             large_body_radius: 0.2,
+            sort_every: 1000,
         }
     }
 }
@@ -108,6 +114,8 @@ pub struct PairContact {
 }
 
 /// The complete time-varying state: cloning it and restoring it reproduces the run exactly.
+/// Its per-body vectors are in memory order (`order`, see [`SimConfig::sort_every`]): read a
+/// body through the [`World`] accessors, or after [`State::put_in_id_order`].
 #[derive(Debug, PartialEq, Serialize, Deserialize)]
 pub struct State {
     /// Time (s).
@@ -136,6 +144,13 @@ pub struct State {
     pub verlet_orientation: Vec<Quat>,
     /// Whether `force`/`torque` belong to the current configuration.
     pub forces_valid: bool,
+    /// Memory order: slot `k` of every per-body vector (and `i`, `j` of the pairs) holds body
+    /// `order[k]`, the id the world's API takes and returns.
+    pub order: Vec<u32>,
+    /// Steps since the last spatial sort (`SimConfig::sort_every`); `u64::MAX`: none in this
+    /// layout yet. A count, not a step number, so that a state whose `step` is reset continues
+    /// on the same schedule.
+    pub steps_since_sort: u64,
 }
 
 /// `clone_from` copies field by field into the existing vectors: a rollback slot that is
@@ -161,10 +176,60 @@ impl Clone for State {
         self.verlet_position.clone_from(&src.verlet_position);
         self.verlet_orientation.clone_from(&src.verlet_orientation);
         self.forces_valid = src.forces_valid;
+        self.order.clone_from(&src.order);
+        self.steps_since_sort = src.steps_since_sort;
     }
 }
 
 impl State {
+    /// Lays the per-body vectors out in id order (`order` the identity), so that `position[b]`
+    /// is body `b`'s: for a reader of the state's vectors by id. A world restored from it
+    /// continues the same run; only the order of its per-body sums changes (the last bits).
+    /// The layout is then taken as unsorted: a world sorts it at its next list build.
+    pub fn put_in_id_order(&mut self) {
+        self.steps_since_sort = u64::MAX;
+        if self.order.iter().enumerate().all(|(k, &b)| b as usize == k) {
+            return;
+        }
+        let mut p = vec![0; self.order.len()];
+        for (k, &b) in self.order.iter().enumerate() {
+            p[b as usize] = k;
+        }
+        self.permute(&p);
+    }
+
+    /// Moves the bodies: new slot `k` holds what slot `p[k]` held, with their places in the
+    /// pairs (a pair whose bodies change order gets its history reversed) and their ids.
+    fn permute(&mut self, p: &[usize]) {
+        let mut new_slot = vec![0u32; p.len()];
+        for (k, &old) in p.iter().enumerate() {
+            new_slot[old] = k as u32;
+        }
+        permute(&mut self.position, p);
+        permute(&mut self.orientation, p);
+        permute(&mut self.velocity, p);
+        permute(&mut self.angular_velocity, p);
+        permute(&mut self.force, p);
+        permute(&mut self.torque, p);
+        permute(&mut self.verlet_position, p);
+        permute(&mut self.verlet_orientation, p);
+        permute(&mut self.order, p);
+        for pc in self.pairs.iter_mut() {
+            let (i, j) = (new_slot[pc.i as usize], new_slot[pc.j as usize]);
+            if i < j {
+                (pc.i, pc.j) = (i, j);
+            } else {
+                (pc.i, pc.j) = (j, i);
+                pc.history = pc.history.swapped();
+            }
+        }
+        self.pairs.sort_by_key(|pc| (pc.i, pc.j));
+        for pc in self.wall_pairs.iter_mut() {
+            pc.i = new_slot[pc.i as usize];
+        }
+        self.wall_pairs.sort_by_key(|pc| (pc.i, pc.j));
+    }
+
     fn empty() -> Self {
         State {
             time: 0.0,
@@ -180,6 +245,50 @@ impl State {
             verlet_position: Vec::new(),
             verlet_orientation: Vec::new(),
             forces_valid: false,
+            order: Vec::new(),
+            steps_since_sort: u64::MAX,
+        }
+    }
+}
+
+/// [`State`] as serialized before the memory order was part of it (files that hold it:
+/// `fmu-dem` assemblies of formats 1 and 2). Converts to a state in id order, not yet sorted.
+#[derive(Deserialize)]
+pub struct StateV1 {
+    time: f64,
+    step: u64,
+    position: Vec<Vec3>,
+    orientation: Vec<Quat>,
+    velocity: Vec<Vec3>,
+    angular_velocity: Vec<Vec3>,
+    force: Vec<Vec3>,
+    torque: Vec<Vec3>,
+    pairs: Vec<PairContact>,
+    wall_pairs: Vec<PairContact>,
+    verlet_position: Vec<Vec3>,
+    verlet_orientation: Vec<Quat>,
+    forces_valid: bool,
+}
+
+impl From<StateV1> for State {
+    fn from(s: StateV1) -> State {
+        let n = s.position.len() as u32;
+        State {
+            time: s.time,
+            step: s.step,
+            position: s.position,
+            orientation: s.orientation,
+            velocity: s.velocity,
+            angular_velocity: s.angular_velocity,
+            force: s.force,
+            torque: s.torque,
+            pairs: s.pairs,
+            wall_pairs: s.wall_pairs,
+            verlet_position: s.verlet_position,
+            verlet_orientation: s.verlet_orientation,
+            forces_valid: s.forces_valid,
+            order: (0..n).collect(),
+            steps_since_sort: u64::MAX,
         }
     }
 }
@@ -296,6 +405,17 @@ impl Scratch {
 /// Body ids along a Morton (Z-order) curve of `cell`-sized cubes (m) of their centroids:
 /// bodies near in space come out near in the order, for [`World::renumber`].
 pub fn spatial_order(positions: &[Vec3], cell: f64) -> Vec<BodyId> {
+    let mut ids: Vec<BodyId> = (0..positions.len()).collect();
+    if let Some(key) = morton_keys(positions, cell) {
+        // stable: equal keys keep the old order, so the result is deterministic
+        ids.sort_by_key(|&b| key[b]);
+    }
+    ids
+}
+
+/// Morton codes of the `cell`-sized cubes (m) that hold the points, from the lowest corner of
+/// the finite ones; `None` without a finite point or a positive cell.
+fn morton_keys(positions: &[Vec3], cell: f64) -> Option<Vec<u64>> {
     let (mut lo, mut ok) = (
         Vec3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY),
         false,
@@ -307,7 +427,7 @@ pub fn spatial_order(positions: &[Vec3], cell: f64) -> Vec<BodyId> {
         }
     }
     if !ok || !(cell > 0.0) {
-        return (0..positions.len()).collect();
+        return None;
     }
     let spread = |mut v: u64| {
         v &= 0x1f_ffff;
@@ -320,10 +440,15 @@ pub fn spatial_order(positions: &[Vec3], cell: f64) -> Vec<BodyId> {
     let q = |c: f64, l: f64| ((c - l) / cell).clamp(0.0, 2_097_151.0) as u64;
     let key =
         |x: &Vec3| spread(q(x.x, lo.x)) | spread(q(x.y, lo.y)) << 1 | spread(q(x.z, lo.z)) << 2;
-    let mut ids: Vec<BodyId> = (0..positions.len()).collect();
-    // stable: equal keys keep the old order, so the result is deterministic
-    ids.sort_by_key(|&b| key(&positions[b]));
-    ids
+    Some(positions.iter().map(key).collect())
+}
+
+/// `v` in the order `p`: new element `k` is old element `p[k]` (vectors of another length, not
+/// yet sized, stay as they are).
+fn permute<T: Clone>(v: &mut Vec<T>, p: &[usize]) {
+    if v.len() == p.len() {
+        *v = p.iter().map(|&b| v[b].clone()).collect();
+    }
 }
 
 /// A DEM world.
@@ -338,6 +463,8 @@ pub struct World {
     walls: Vec<Wall>,
     loads: Vec<Vec<PointLoad>>,
     state: State,
+    /// Per body id: its slot in memory (the inverse of `state.order`).
+    slot: Vec<u32>,
     scratch: Scratch,
     prepared: bool,
     needs_rebuild: bool,
@@ -347,7 +474,8 @@ pub struct World {
     /// See [`World::set_plane_reuse`].
     plane_reuse: bool,
     profile: Profile,
-    traced: Vec<usize>,
+    /// Ids of the bodies whose accelerations are recorded.
+    traced: Vec<BodyId>,
     /// Number of polyhedron bodies: none, and every pair is a sphere pair (no separation skip
     /// to look up).
     polyhedra: usize,
@@ -799,6 +927,7 @@ impl World {
             walls: Vec::new(),
             loads: Vec::new(),
             state: State::empty(),
+            slot: Vec::new(),
             scratch: Scratch::default(),
             prepared: false,
             needs_rebuild: true,
@@ -909,6 +1038,8 @@ impl World {
         st.torque.push(Vec3::ZERO);
         st.verlet_position.push(spec.position);
         st.verlet_orientation.push(q);
+        st.order.push(id as u32);
+        self.slot.push(id as u32);
         self.loads.push(Vec::new());
         self.prepared = false;
         self.needs_rebuild = true;
@@ -937,10 +1068,8 @@ impl World {
 
     /// Replaces the point loads on a body (e.g. the rail-seat forces on the crosstie).
     pub fn set_point_loads(&mut self, body: BodyId, loads: &[PointLoad]) -> Result<(), DemError> {
-        let p = self.props.get(body).ok_or(DemError::UnknownIndex {
-            what: "body",
-            index: body,
-        })?;
+        let body = self.slot_of(body)?;
+        let p = &self.props[body];
         let qi = p.input_rotation.conjugate();
         // store the application point in the principal frame
         self.loads[body] = loads
@@ -956,10 +1085,8 @@ impl World {
 
     /// Changes how a body moves (e.g. hold the crosstie fixed while settling, then free it).
     pub fn set_motion(&mut self, body: BodyId, motion: Motion) -> Result<(), DemError> {
-        let p = self.props.get_mut(body).ok_or(DemError::UnknownIndex {
-            what: "body",
-            index: body,
-        })?;
+        let body = self.slot_of(body)?;
+        let p = &mut self.props[body];
         p.motion = motion;
         let dynamic = matches!(motion, Motion::Dynamic);
         p.inv_mass = if dynamic { 1.0 / p.mass } else { 0.0 };
@@ -995,10 +1122,8 @@ impl World {
         position: Vec3,
         orientation: Quat,
     ) -> Result<(), DemError> {
-        let p = self.props.get(body).ok_or(DemError::UnknownIndex {
-            what: "body",
-            index: body,
-        })?;
+        let body = self.slot_of(body)?;
+        let p = &self.props[body];
         self.state.position[body] = position;
         self.state.orientation[body] = orientation.mul(p.input_rotation).normalized();
         self.prepared = false;
@@ -1013,12 +1138,7 @@ impl World {
         velocity: Vec3,
         angular_velocity: Vec3,
     ) -> Result<(), DemError> {
-        if body >= self.props.len() {
-            return Err(DemError::UnknownIndex {
-                what: "body",
-                index: body,
-            });
-        }
+        let body = self.slot_of(body)?;
         self.state.velocity[body] = velocity;
         self.state.angular_velocity[body] = angular_velocity;
         Ok(())
@@ -1031,10 +1151,8 @@ impl World {
         translation: [bool; 3],
         rotation: [bool; 3],
     ) -> Result<(), DemError> {
-        let p = self.props.get_mut(body).ok_or(DemError::UnknownIndex {
-            what: "body",
-            index: body,
-        })?;
+        let body = self.slot_of(body)?;
+        let p = &mut self.props[body];
         p.locked_translation = translation;
         p.locked_rotation = rotation;
         self.hot[body] = Hot::of(p, &self.loads[body]);
@@ -1084,6 +1202,12 @@ impl World {
         Ok(())
     }
 
+    /// Sets how often the bodies are sorted in space in memory (`SimConfig::sort_every`, steps;
+    /// 0 = never, to keep a layout given by [`World::renumber`]).
+    pub fn set_sort_every(&mut self, every: u64) {
+        self.config.sort_every = every;
+    }
+
     /// Sets gravity (m/s²).
     pub fn set_gravity(&mut self, g: Vec3) {
         self.config.gravity = g;
@@ -1115,7 +1239,23 @@ impl World {
 
     /// Constant data of a body.
     pub fn body(&self, b: BodyId) -> &BodyProps {
-        &self.props[b]
+        &self.props[self.at(b)]
+    }
+
+    /// Memory slot of body `b` (panics on an unknown id, as indexing does).
+    fn at(&self, b: BodyId) -> usize {
+        self.slot[b] as usize
+    }
+
+    /// Memory slot of body `b`, or the error naming the unknown id.
+    fn slot_of(&self, b: BodyId) -> Result<usize, DemError> {
+        match self.slot.get(b) {
+            Some(&k) => Ok(k as usize),
+            None => Err(DemError::UnknownIndex {
+                what: "body",
+                index: b,
+            }),
+        }
     }
 
     /// Time (s).
@@ -1125,24 +1265,43 @@ impl World {
 
     /// Centroid position (m).
     pub fn position(&self, b: BodyId) -> Vec3 {
-        self.state.position[b]
+        self.state.position[self.at(b)]
     }
 
     /// Velocity (m/s).
     pub fn velocity(&self, b: BodyId) -> Vec3 {
-        self.state.velocity[b]
+        self.state.velocity[self.at(b)]
     }
 
     /// Angular velocity (rad/s, world).
     pub fn angular_velocity(&self, b: BodyId) -> Vec3 {
-        self.state.angular_velocity[b]
+        self.state.angular_velocity[self.at(b)]
     }
 
     /// Orientation of the body's input frame (the frame its shape was given in).
     pub fn orientation(&self, b: BodyId) -> Quat {
+        let b = self.at(b);
         self.state.orientation[b]
             .mul(self.props[b].input_rotation.conjugate())
             .normalized()
+    }
+
+    /// Total force on a body at the current configuration (N): contacts, gravity, point loads
+    /// and local damping, the force of its next half kick. Part of the state, so valid right
+    /// after any restore.
+    pub fn force(&self, b: BodyId) -> Vec3 {
+        self.state.force[self.at(b)]
+    }
+
+    /// Total torque on a body about its centroid at the current configuration (N·m), world.
+    pub fn torque(&self, b: BodyId) -> Vec3 {
+        self.state.torque[self.at(b)]
+    }
+
+    /// Orientation of the body's principal frame (principal frame → world), in which
+    /// [`BodyProps::inertia`] is diagonal.
+    pub fn principal_orientation(&self, b: BodyId) -> Quat {
+        self.state.orientation[self.at(b)]
     }
 
     /// Sum of contact forces on a body at the last force evaluation (N); valid right after
@@ -1150,7 +1309,7 @@ impl World {
     pub fn contact_force(&self, b: BodyId) -> Vec3 {
         self.scratch
             .contact_force
-            .get(b)
+            .get(self.slot.get(b).map_or(usize::MAX, |&k| k as usize))
             .copied()
             .unwrap_or(Vec3::ZERO)
     }
@@ -1159,7 +1318,7 @@ impl World {
     pub fn contact_torque(&self, b: BodyId) -> Vec3 {
         self.scratch
             .contact_torque
-            .get(b)
+            .get(self.slot.get(b).map_or(usize::MAX, |&k| k as usize))
             .copied()
             .unwrap_or(Vec3::ZERO)
     }
@@ -1180,6 +1339,7 @@ impl World {
     /// one force evaluation; [`World::restore_for_stepping`] skips that.
     pub fn restore(&mut self, state: State) -> Result<(), DemError> {
         self.check_state(&state)?;
+        self.lay_out_as(&state.order);
         self.state = state;
         self.after_restore(true)
     }
@@ -1191,6 +1351,7 @@ impl World {
     /// state is copied into this world's own vectors (no allocation once they are large enough).
     pub fn restore_for_stepping(&mut self, state: &State) -> Result<(), DemError> {
         self.check_state(state)?;
+        self.lay_out_as(&state.order);
         self.state.clone_from(state);
         self.after_restore(false)
     }
@@ -1207,15 +1368,93 @@ impl World {
             state.torque.len(),
             state.verlet_position.len(),
             state.verlet_orientation.len(),
+            state.order.len(),
         ]
         .into_iter()
         .find(|&l| l != n);
-        match bad {
-            Some(l) => Err(DemError::StateMismatch {
+        if let Some(l) = bad {
+            return Err(DemError::StateMismatch {
                 state_bodies: l,
                 world_bodies: n,
-            }),
-            None => Ok(()),
+            });
+        }
+        if state.order != self.state.order {
+            let mut seen = vec![false; n];
+            for &b in &state.order {
+                let b = b as usize;
+                if b >= n || std::mem::replace(&mut seen[b], true) {
+                    return Err(DemError::UnknownIndex {
+                        what: "body (repeated or out of range in the state's memory order)",
+                        index: b,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Moves the constant per-body data into the memory order `order` of a state about to be
+    /// put in place (a state saved before a spatial sort is laid out as it was then).
+    fn lay_out_as(&mut self, order: &[u32]) {
+        if order == self.state.order.as_slice() {
+            return;
+        }
+        let p: Vec<usize> = order
+            .iter()
+            .map(|&b| self.slot[b as usize] as usize)
+            .collect();
+        permute(&mut self.props, &p);
+        permute(&mut self.hot, &p);
+        permute(&mut self.loads, &p);
+        permute(&mut self.scratch.contact_force, &p);
+        permute(&mut self.scratch.contact_torque, &p);
+        for (k, &b) in order.iter().enumerate() {
+            self.slot[b as usize] = k as u32;
+        }
+    }
+
+    /// Moves every body in memory: new slot `k` holds what slot `p[k]` held, with its place in
+    /// every contact pair (a pair whose bodies change order gets its history reversed). Ids
+    /// move with their bodies (`state.order`); the caller makes the derived data afresh.
+    fn permute_bodies(&mut self, p: &[usize]) {
+        permute(&mut self.props, p);
+        permute(&mut self.hot, p);
+        permute(&mut self.loads, p);
+        self.state.permute(p);
+        let s = &mut self.scratch;
+        permute(&mut s.rotation, p);
+        permute(&mut s.contact_force, p);
+        permute(&mut s.contact_torque, p);
+        for (k, &b) in self.state.order.iter().enumerate() {
+            self.slot[b as usize] = k as u32;
+        }
+    }
+
+    /// Whether the bodies are due for a spatial sort at this list build.
+    fn sort_due(&self) -> bool {
+        let every = self.config.sort_every;
+        every > 0 && self.props.len() > 1 && self.state.steps_since_sort >= every
+    }
+
+    /// Lays the bodies out along a Morton curve of cells one mean bounding diameter (of the
+    /// bodies that are not large) wide; equal cells keep the order of their ids, so the layout
+    /// depends on the positions and ids only. Ids do not change.
+    fn sort_in_space(&mut self) {
+        self.state.steps_since_sort = 0;
+        self.profile.sorts += 1;
+        let (sum, count) = self
+            .props
+            .iter()
+            .filter(|p| !p.large)
+            .fold((0.0, 0usize), |(s, c), p| (s + p.radius, c + 1));
+        let Some(key) = morton_keys(&self.state.position, 2.0 * sum / count.max(1) as f64) else {
+            return;
+        };
+        let order = &self.state.order;
+        let mut p: Vec<usize> = (0..key.len()).collect();
+        p.sort_unstable_by_key(|&k| (key[k], order[k]));
+        if p.iter().enumerate().any(|(k, &old)| k != old) {
+            self.permute_bodies(&p);
         }
     }
 
@@ -1281,37 +1520,12 @@ impl World {
             }
             new_id[old] = k as u32;
         }
-        fn permute<T: Clone>(v: &mut Vec<T>, order: &[BodyId]) {
-            if v.len() == order.len() {
-                *v = order.iter().map(|&b| v[b].clone()).collect();
-            }
+        // memory follows the new numbering: slot k holds new body k (old body order[k])
+        let p: Vec<usize> = order.iter().map(|&b| self.slot[b] as usize).collect();
+        self.permute_bodies(&p);
+        for (k, (o, s)) in self.state.order.iter_mut().zip(&mut self.slot).enumerate() {
+            (*o, *s) = (k as u32, k as u32);
         }
-        permute(&mut self.props, order);
-        permute(&mut self.hot, order);
-        permute(&mut self.loads, order);
-        let st = &mut self.state;
-        permute(&mut st.position, order);
-        permute(&mut st.orientation, order);
-        permute(&mut st.velocity, order);
-        permute(&mut st.angular_velocity, order);
-        permute(&mut st.force, order);
-        permute(&mut st.torque, order);
-        permute(&mut st.verlet_position, order);
-        permute(&mut st.verlet_orientation, order);
-        for p in st.pairs.iter_mut() {
-            let (i, j) = (new_id[p.i as usize], new_id[p.j as usize]);
-            if i < j {
-                (p.i, p.j) = (i, j);
-            } else {
-                (p.i, p.j) = (j, i);
-                p.history = p.history.swapped();
-            }
-        }
-        st.pairs.sort_by_key(|p| (p.i, p.j));
-        for p in st.wall_pairs.iter_mut() {
-            p.i = new_id[p.i as usize];
-        }
-        st.wall_pairs.sort_by_key(|p| (p.i, p.j));
         for b in self.traced.iter_mut() {
             if *b < n {
                 *b = new_id[*b] as usize;
@@ -1398,15 +1612,16 @@ impl World {
             .map(|p| p.normal_stiffness.max(p.shear_stiffness))
             .fold(0.0, f64::max);
         let mut best = (f64::INFINITY, 0);
-        for (b, p) in self.props.iter().enumerate() {
+        for (p, &b) in self.props.iter().zip(&self.state.order) {
             if !p.is_dynamic() {
                 continue;
             }
             let jmin = p.inertia.x.min(p.inertia.y).min(p.inertia.z);
             let w2 = (2.0 * k / p.mass).max(2.0 * k * p.radius * p.radius / jmin);
             let dt = 2.0 / w2.sqrt();
-            if dt < best.0 {
-                best = (dt, b);
+            // equal steps: the lowest id, whatever the memory order
+            if dt < best.0 || (dt == best.0 && (b as usize) < best.1) {
+                best = (dt, b as usize);
             }
         }
         best
@@ -1438,8 +1653,12 @@ impl World {
             .for_each(|(r, q)| *r = q.to_matrix());
     }
 
-    /// Rebuilds the Verlet lists, carrying the history of pairs that stay listed.
+    /// Rebuilds the Verlet lists, carrying the history of pairs that stay listed (after a
+    /// spatial sort of the bodies when one is due).
     fn rebuild(&mut self) {
+        if self.sort_due() {
+            self.sort_in_space();
+        }
         let c = build_candidates(
             &self.state.position,
             &self.scratch.rotation,
@@ -1535,8 +1754,8 @@ impl World {
             let limit = f * self.props[i].radius.min(self.props[j].radius);
             if p.history.overlap > limit {
                 return Err(DemError::InitialOverlap {
-                    body_a: i,
-                    body_b: j,
+                    body_a: self.state.order[i] as usize,
+                    body_b: self.state.order[j] as usize,
                     overlap: p.history.overlap,
                     limit,
                 });
@@ -1547,7 +1766,7 @@ impl World {
             let limit = f * self.props[b].radius;
             if p.history.overlap > limit {
                 return Err(DemError::InitialWallOverlap {
-                    body: b,
+                    body: self.state.order[b] as usize,
                     wall: p.j as usize,
                     overlap: p.history.overlap,
                     limit,
@@ -1928,6 +2147,7 @@ impl World {
         };
         self.state.time += dt;
         self.state.step += 1;
+        self.state.steps_since_sort = self.state.steps_since_sort.saturating_add(1);
         let t1 = Instant::now();
         self.profile.integration += (t1 - t0).as_secs_f64();
         // broad phase: rebuild only when some body moved more than skin/2
@@ -1948,7 +2168,7 @@ impl World {
                 .map(|(b, v)| (b, v.norm()))
                 .fold((0, -1.0), |a, x| if !(x.1 <= a.1) { x } else { a });
             return Err(DemError::Unstable {
-                body,
+                body: self.state.order[body] as usize,
                 speed,
                 limit: self.config.speed_limit,
                 kinetic_energy: self.energy().kinetic(),
@@ -1958,11 +2178,12 @@ impl World {
         }
         if !self.traced.is_empty() {
             for &b in &self.traced {
-                if b < self.props.len() {
+                if let Some(&k) = self.slot.get(b) {
+                    let k = k as usize;
                     self.trace.push(AccelerationSample {
                         time: self.state.time,
                         body: b,
-                        acceleration: self.state.force[b] * self.props[b].inv_mass,
+                        acceleration: self.state.force[k] * self.props[k].inv_mass,
                     });
                 }
             }
@@ -2044,8 +2265,8 @@ impl World {
                 if let Some(g) = ctx.pair_geometry(pc.i as usize, pc.j as usize, &mut h) {
                     let f = s.pair_force.get(k).copied().unwrap_or(Vec3::ZERO);
                     out.push(ContactRecord {
-                        body: pc.i as usize,
-                        other: Counterpart::Body(pc.j as usize),
+                        body: st.order[pc.i as usize] as usize,
+                        other: Counterpart::Body(st.order[pc.j as usize] as usize),
                         normal: g.normal,
                         point: g.point,
                         overlap: pc.history.overlap,
@@ -2060,7 +2281,7 @@ impl World {
                 if let Some(g) = ctx.wall_geometry(pc.i as usize, pc.j as usize) {
                     let f = s.wall_out.get(k).map(|o| -o.force).unwrap_or(Vec3::ZERO);
                     out.push(ContactRecord {
-                        body: pc.i as usize,
+                        body: st.order[pc.i as usize] as usize,
                         other: Counterpart::Wall(pc.j as usize),
                         normal: g.normal,
                         point: g.point,
@@ -2531,7 +2752,7 @@ fn own_walls(
 fn finish_check((bad, vmax2): (usize, f64), state: &State) -> Result<f64, DemError> {
     if bad != usize::MAX {
         return Err(DemError::NonFiniteForce {
-            body: bad,
+            body: state.order[bad] as usize,
             time: state.time,
             step: state.step,
         });

@@ -37,17 +37,19 @@ fn every_touching_pair_is_listed_and_the_list_is_tighter_than_bounding_spheres()
     let (mut checked, mut touching_seen, mut listed, mut spheres) = (0, 0, 0, 0);
     for round in 0..40 {
         w.run(250).unwrap();
+        // in memory slots, as the state and its pairs are (slot k holds body order[k])
         let st = w.state();
+        let props = |k: usize| w.body(st.order[k] as usize);
         let pose = |b: usize| Pose {
             x: st.position[b],
             r: st.orientation[b].to_matrix(),
-            s: w.body(b).scale,
+            s: props(b).scale,
         };
         let listed_now: std::collections::HashSet<(u32, u32)> =
             st.pairs.iter().map(|p| (p.i, p.j)).collect();
         for i in 0..n {
             for j in i + 1..n {
-                let (bi, bj) = (w.body(i), w.body(j));
+                let (bi, bj) = (props(i), props(j));
                 let d = (st.position[j] - st.position[i]).norm();
                 if d >= bi.radius + bj.radius + skin {
                     continue;

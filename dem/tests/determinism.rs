@@ -125,6 +125,8 @@ fn ranged_and_buffered_force_passes_give_the_one_thread_bits() {
             let mut w = pile();
             w.restore(settled.clone_state()).unwrap();
             w.renumber(order).unwrap();
+            // the layout under test stays as given
+            w.set_sort_every(0);
             let (bytes, profile) = pool.install(|| {
                 w.reset_profile();
                 w.run(1000).unwrap();
@@ -161,6 +163,7 @@ fn ranged_and_buffered_force_passes_give_the_one_thread_bits() {
         let mut w = pile();
         w.restore(settled.clone_state()).unwrap();
         w.renumber(order).unwrap();
+        w.set_sort_every(0);
         for threads in [2, 1, 3, 4] {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)

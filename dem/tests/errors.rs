@@ -210,6 +210,8 @@ fn non_finite_force_names_the_body_on_both_parallel_paths() {
                 order.swap(k, (rng.next_u64() % (k as u64 + 1)) as usize);
             }
             w.renumber(&order).unwrap();
+            // kept at random: the engine's own sort would put the lattice in space again
+            w.set_sort_every(0);
         }
         pool.install(|| w.run(20)).unwrap();
         let p = *w.profile();

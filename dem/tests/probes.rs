@@ -34,7 +34,9 @@ fn probes_and_profiling_do_not_change_the_run() {
     assert_eq!(tr.len(), 2 * 6000);
     let last = tr.last().unwrap();
     assert_eq!(last.body, 7);
-    let f = b.state().force[7];
+    // the state is in memory order: body 7 sits in the slot whose `order` entry is 7
+    let st = b.state();
+    let f = st.force[st.order.iter().position(|&id| id == 7).unwrap()];
     assert!((last.acceleration - f * (1.0 / b.body(7).mass)).norm() < 1e-12);
     assert!(b.profile().contact_law > 0.0);
 }

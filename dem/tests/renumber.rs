@@ -46,6 +46,9 @@ fn renumbering_forth_and_back_continues_the_run_byte_for_byte() {
         let mut a = pile();
         let mut b = pile();
         let n = b.body_count();
+        // a renumbering lays the bodies out in memory in id order: `a` takes that layout by
+        // the identity, `b` by the reverse order twice
+        a.renumber(&(0..n).collect::<Vec<_>>()).unwrap();
         let reverse: Vec<usize> = (0..n).rev().collect();
         b.renumber(&reverse).unwrap();
         // reversed: body 0 is the old last one, and the pairs were flipped and re-sorted

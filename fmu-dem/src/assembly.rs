@@ -10,7 +10,7 @@ use crate::gradation::{mean_cube, sample_sizes, Gradation, GradationSummary};
 use crate::shapes::{generate_library, pick_class, LibraryShape, ShapeClass, SEED_CLASSES};
 use dem::{
     BodySpec, ContactParams, ContactTable, ConvexPolyhedron, DemError, Rng, Shape, SimConfig,
-    State, Vec3, Wall, World,
+    State, StateV1, Vec3, Wall, World,
 };
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -280,9 +280,10 @@ pub struct AssemblyChecks {
     pub coordination: f64,
 }
 
-/// Current version of the assembly file format (2: `subgrade` added; version 1 files are read
-/// with `subgrade = None`).
-pub const FORMAT_VERSION: u32 = 2;
+/// Current version of the assembly file format (3: the engine state carries its memory order;
+/// 2: `subgrade` added). Versions 1 and 2 are read too: their state in id order, `subgrade =
+/// None` for 1.
+pub const FORMAT_VERSION: u32 = 3;
 
 /// A rigid base plate under the ballast on a vertical subgrade spring–dashpot (k_f, c_f), in
 /// place of the rigid base wall. The plate (body `particles.len() + 1`, a cuboid spanning the box
@@ -330,7 +331,8 @@ pub struct Assembly {
     pub walls: Vec<Wall>,
     /// Time step of the dynamic phase (s).
     pub time_step: f64,
-    /// Engine state at the end of the preparation (poses, velocities, contact histories).
+    /// Engine state at the end of the preparation (poses, velocities, contact histories), in
+    /// id order (`State::put_in_id_order`): `state.position[p]` is particle `p`'s.
     pub state: State,
     /// Preparation report.
     pub report: PrepReport,
@@ -338,9 +340,9 @@ pub struct Assembly {
     pub subgrade: Option<Subgrade>,
 }
 
-/// Version 1 of the file body (no subgrade).
+/// Versions 1 and 2 of the file body (1 ends before `subgrade`), with the state of then.
 #[derive(Deserialize)]
-struct AssemblyV1 {
+struct AssemblyV2 {
     #[allow(dead_code)]
     version: u32,
     spec: PrepSpec,
@@ -348,7 +350,21 @@ struct AssemblyV1 {
     particles: Vec<Particle>,
     walls: Vec<Wall>,
     time_step: f64,
-    state: State,
+    state: StateV1,
+    report: PrepReport,
+    subgrade: Option<Subgrade>,
+}
+
+/// Version 1 of the file body: version 2 without `subgrade`.
+#[derive(Deserialize)]
+struct AssemblyV1 {
+    version: u32,
+    spec: PrepSpec,
+    shapes: Vec<LibraryShape>,
+    particles: Vec<Particle>,
+    walls: Vec<Wall>,
+    time_step: f64,
+    state: StateV1,
     report: PrepReport,
 }
 
@@ -491,6 +507,15 @@ fn seat_tie(
         world.position(tie).z - 0.5 * g.tie_height
     ));
     Ok(world)
+}
+
+/// The state of `world` as an assembly's settled state: in id order (the assembly and its
+/// readers index it by particle), at time and step zero.
+fn settled_state(world: &World) -> State {
+    let mut s = world.clone_state();
+    s.put_in_id_order();
+    (s.time, s.step) = (0.0, 0);
+    s
 }
 
 /// Poses of the first `n` bodies of a checkpoint's `state`, at rest and unrotated: enough to
@@ -753,8 +778,9 @@ fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
 /// First bytes of a preparation checkpoint file.
 const CHECKPOINT_MAGIC: &[u8; 16] = b"FMU-DEM-PREP-CKP";
 
-/// Layout version of preparation checkpoints (3: the seating phase is checkpointed too).
-const CHECKPOINT_VERSION: u32 = 3;
+/// Layout version of preparation checkpoints (4: the engine state carries its memory order;
+/// 3: the seating phase is checkpointed too).
+const CHECKPOINT_VERSION: u32 = 4;
 
 /// Where a stopped preparation stands ([`Assembly::prepare_resumable`]): the engine state after
 /// the last completed lift (or the compaction, or the seating) and what is needed to continue
@@ -1229,9 +1255,7 @@ impl Assembly {
             settled,
             log,
         };
-        let mut state = world.clone_state();
-        state.time = 0.0;
-        state.step = 0;
+        let state = settled_state(&world);
         Ok(Some(Assembly {
             version: FORMAT_VERSION,
             spec: spec.clone(),
@@ -1269,10 +1293,7 @@ impl Assembly {
         self.report.settled = settled;
         self.report.kinetic_energy_per_particle = ke;
         self.report.unbalanced_ratio = ub;
-        let mut state = w.clone_state();
-        state.time = 0.0;
-        state.step = 0;
-        self.state = state;
+        self.state = settled_state(&w);
         Ok(())
     }
 
@@ -1283,6 +1304,7 @@ impl Assembly {
         let mut out = self.clone();
         in_spatial_order(&mut w, &mut out.particles).map_err(eng("spatial order"))?;
         let mut state = w.clone_state();
+        state.put_in_id_order();
         (state.time, state.step) = (self.state.time, self.state.step);
         out.state = state;
         Ok(out)
@@ -1373,9 +1395,7 @@ impl Assembly {
         .map_err(eng("subgrade"))?;
         add_plate(&mut world, &sg, &self.spec.geometry).map_err(eng("subgrade"))?;
         world.initialize().map_err(eng("subgrade"))?;
-        let mut state = world.clone_state();
-        state.time = 0.0;
-        state.step = 0;
+        let state = settled_state(&world);
         let mut out = Assembly {
             walls,
             state,
@@ -1471,9 +1491,28 @@ impl Assembly {
         let file_err = |m: String| file_error(path, m);
         let corrupt = |e: postcard::Error| file_err(format!("corrupt body: {e}"));
         match v {
-            FORMAT_VERSION => postcard::from_bytes(bytes).map_err(corrupt),
-            1 => {
-                let a: AssemblyV1 = postcard::from_bytes(bytes).map_err(corrupt)?;
+            FORMAT_VERSION => {
+                let mut a: Assembly = postcard::from_bytes(bytes).map_err(corrupt)?;
+                a.state.put_in_id_order();
+                Ok(a)
+            }
+            1 | 2 => {
+                let a: AssemblyV2 = if v == 1 {
+                    let a: AssemblyV1 = postcard::from_bytes(bytes).map_err(corrupt)?;
+                    AssemblyV2 {
+                        version: a.version,
+                        spec: a.spec,
+                        shapes: a.shapes,
+                        particles: a.particles,
+                        walls: a.walls,
+                        time_step: a.time_step,
+                        state: a.state,
+                        report: a.report,
+                        subgrade: None,
+                    }
+                } else {
+                    postcard::from_bytes(bytes).map_err(corrupt)?
+                };
                 Ok(Assembly {
                     version: FORMAT_VERSION,
                     spec: a.spec,
@@ -1481,13 +1520,13 @@ impl Assembly {
                     particles: a.particles,
                     walls: a.walls,
                     time_step: a.time_step,
-                    state: a.state,
+                    state: a.state.into(),
                     report: a.report,
-                    subgrade: None,
+                    subgrade: a.subgrade,
                 })
             }
             _ => Err(file_err(format!(
-                "assembly format version {v}, this build reads 1 and {FORMAT_VERSION}"
+                "assembly format version {v}, this build reads 1 to {FORMAT_VERSION}"
             ))),
         }
     }

@@ -106,6 +106,10 @@ fn build_world(
     hold_beyond: Option<f64>,
 ) -> Result<World, AssemblyError> {
     let mut w = assembly.world_with(contact, time_step)?;
+    // The box stays in its assembly's layout: the preparation numbered the particles in space
+    // (`in_spatial_order`), they move by millimetres under the tie, and a state stored after a
+    // conditioning cycle (in id order) then continues the run bit for bit.
+    w.set_sort_every(0);
     if let Some(d) = hold_beyond {
         let engine = |source| AssemblyError::Engine {
             phase: "hold_beyond",
@@ -122,9 +126,10 @@ fn build_world(
         // mass is infinite). Drop them, so that this state, and every state saved from it, is
         // the one a list rebuild of this world gives.
         let mut st = w.state().clone();
-        st.pairs
-            .retain(|p| !(held[p.i as usize] && held[p.j as usize]));
-        st.wall_pairs.retain(|p| !held[p.i as usize]);
+        // the lists name memory slots: slot k holds body st.order[k]
+        let held_at = |k: u32| held[st.order[k as usize] as usize];
+        st.pairs.retain(|p| !(held_at(p.i) && held_at(p.j)));
+        st.wall_pairs.retain(|p| !held_at(p.i));
         w.restore(st).map_err(engine)?;
     }
     Ok(w)
@@ -647,6 +652,7 @@ impl Sim {
     /// assembly's settled state (`Assembly::state`).
     pub fn state_as_settled(&self) -> State {
         let mut s = self.current_state();
+        s.put_in_id_order();
         s.time = 0.0;
         s.step = 0;
         s
@@ -671,16 +677,15 @@ impl Sim {
     pub fn tie_acceleration(&self, f_seat: f64) -> f64 {
         let w = self.world_ref();
         let t = self.assembly.tie();
-        let st = w.state();
         let df = f_seat - self.clock.applied;
-        let a_centroid = (st.force[t].z + 2.0 * df) / w.body(t).mass;
+        let a_centroid = (w.force(t).z + 2.0 * df) / w.body(t).mass;
         let r = w
             .orientation(t)
             .rotate((self.seats[0] + self.seats[1]) * 0.5);
-        let torque = st.torque[t] + r.cross(Vec3::new(0.0, 0.0, 2.0 * df));
-        let om = st.angular_velocity[t];
+        let torque = w.torque(t) + r.cross(Vec3::new(0.0, 0.0, 2.0 * df));
+        let om = w.angular_velocity(t);
         // Euler's equations in the principal frame
-        let (q, j) = (st.orientation[t], w.body(t).inertia);
+        let (q, j) = (w.principal_orientation(t), w.body(t).inertia);
         let om_p = q.conjugate().rotate(om);
         let l_p = Vec3::new(j.x * om_p.x, j.y * om_p.y, j.z * om_p.z);
         let rhs = q.conjugate().rotate(torque) - om_p.cross(l_p);
@@ -695,7 +700,7 @@ impl Sim {
         let w = self.world_ref();
         let t = self.assembly.tie();
         let m = w.body(t).mass;
-        w.state().force[t].z - m * w.config().gravity.z - 2.0 * self.clock.applied
+        w.force(t).z - m * w.config().gravity.z - 2.0 * self.clock.applied
     }
 
     /// Change of the ballast reaction per rail seat since the settled state (N, up positive);
@@ -708,7 +713,7 @@ impl Sim {
     pub fn particle_acceleration(&self, k: usize) -> f64 {
         let w = self.world_ref();
         let b = self.probes[k];
-        w.state().force[b].z / w.body(b).mass
+        w.force(b).z / w.body(b).mass
     }
 
     /// Simulated time since the settled state (s).
