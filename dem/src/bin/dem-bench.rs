@@ -498,7 +498,10 @@ fn print_profile(p: &dem::Profile, split: bool) {
     }
     row("force sum", p.force_sum);
     row("integration", p.integration);
-    println!("    ({} steps, {} Verlet rebuilds)", p.steps, p.rebuilds);
+    println!(
+        "    ({} steps, {} Verlet rebuilds, {} spatial sorts)",
+        p.steps, p.rebuilds, p.sorts
+    );
 }
 
 fn main() {
