@@ -1499,8 +1499,8 @@ impl World {
     /// body ids). Everything that belongs to a body moves with it, including its place in every
     /// contact pair (a pair whose bodies change order gets its history reversed), so the run
     /// continues with the same physics; only the order of the per-body force sums changes (the
-    /// last bits). Memory order is what it is for: bodies that touch are best near in memory
-    /// (see [`spatial_order`]), as LAMMPS sorts its atoms.
+    /// last bits). The memory is laid out in the new id order, until the next spatial sort
+    /// (`SimConfig::sort_every`; with 0 it stays, e.g. for a layout under test).
     pub fn renumber(&mut self, order: &[BodyId]) -> Result<(), DemError> {
         let n = self.props.len();
         if order.len() != n {
