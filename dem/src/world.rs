@@ -675,20 +675,25 @@ impl Ctx<'_> {
             Vec3::new(0.0, 0.0, 1.0)
         };
         let overlap = rs - dist;
-        let point = xi + normal * (pi.radius - 0.5 * overlap);
-        let ri = point - xi;
-        let rj = point - xj;
-        let vi = self.velocity[i] + self.angular_velocity[i].cross(ri);
-        let vj = self.velocity[j] + self.angular_velocity[j].cross(rj);
+        // the contact point, midway in the overlap, lies at `li n` from centre i and at
+        // `−lj n` from centre j: the lever arms are along the normal, so one cross product
+        // each gives the relative velocity there and both torques
+        let li = pi.radius - 0.5 * overlap;
+        let lj = pj.radius - 0.5 * overlap;
+        let spin = self.angular_velocity[j] * lj + self.angular_velocity[i] * li;
+        // (v_j + ω_j × r_j) − (v_i + ω_i × r_i), with r_i = li n, r_j = −lj n
+        let v_rel = self.velocity[j] - self.velocity[i] - spin.cross(normal);
         let m_eff = 1.0 / (pi.inv_mass + pj.inv_mass);
         let (mi, mj) = (pi.material as usize, pj.material as usize);
         let params = self.contacts.get(mi, mj);
         let du = self.contacts.damping_unit(mi, mj);
-        let f = contact_force(params, du, normal, overlap, vj - vi, m_eff, dt, h);
+        let f = contact_force(params, du, normal, overlap, v_rel, m_eff, dt, h);
+        // r_i × (−f) = −li (n × f), r_j × f = −lj (n × f)
+        let c = normal.cross(f);
         Some(PairOut {
             force: f,
-            torque_i: ri.cross(-f),
-            torque_j: rj.cross(f),
+            torque_i: c * (-li),
+            torque_j: c * (-lj),
         })
     }
 
@@ -814,16 +819,19 @@ impl Ctx<'_> {
             return WallOut::default();
         }
         let normal = -wall.normal;
-        let point = x - wall.normal * (p.radius - 0.5 * overlap);
-        let r = point - x;
-        let vb = self.velocity[b] + self.angular_velocity[b].cross(r);
+        // the contact point, midway in the overlap, lies at `l n` from the centre (n into the
+        // wall): one cross product each for its velocity and the torque
+        let l = p.radius - 0.5 * overlap;
+        // −(v_b + ω_b × l n), the wall's velocity relative to the body there
+        let v_rel = -(self.velocity[b] + self.angular_velocity[b].cross(normal) * l);
         let (mb, mw) = (p.material as usize, wall.material);
         let params = self.contacts.get(mb, mw);
         let du = self.contacts.damping_unit(mb, mw);
-        let f = contact_force(params, du, normal, overlap, -vb, p.mass, dt, h);
+        let f = contact_force(params, du, normal, overlap, v_rel, p.mass, dt, h);
+        // l n × (−f)
         WallOut {
             force: -f,
-            torque: r.cross(-f),
+            torque: normal.cross(f) * (-l),
         }
     }
 
