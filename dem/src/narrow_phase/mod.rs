@@ -1150,25 +1150,19 @@ fn full_search(
         f64::NEG_INFINITY
     };
     // Gauss-map arcs of B's surviving edges (negated normals) once; the Minkowski-face test of
-    // every edge pair is then four dot products (same arithmetic as `edge_pair_overlap`).
-    let mut arc_c = [Vec3::ZERO; 3 * MAX_VERTICES];
-    let mut arc_d = [Vec3::ZERO; 3 * MAX_VERTICES];
-    let mut arc_dxc = [Vec3::ZERO; 3 * MAX_VERTICES];
-    let mut arc_e = [0u16; 3 * MAX_VERTICES];
-    let mut nb = 0;
+    // every edge pair is then four dot products (same arithmetic as `edge_pair_overlap`). The
+    // buffer is not zeroed: 14 KB cleared per call cost 0.6 % of a polyhedron step.
+    let mut arcs_b: Buf<(u16, [Vec3; 3]), { 3 * MAX_VERTICES }> = Buf::new();
     for (k, e2) in b.edges.iter().enumerate() {
         let cn = -fb.get(e2.face_left as usize);
         let dn = -fb.get(e2.face_right as usize);
         if arc_max_dot(cn, dn, c, tb.arc_scale[k]) < keep {
             continue;
         }
-        arc_c[nb] = cn;
-        arc_d[nb] = dn;
-        arc_dxc[nb] = dn.cross(cn);
-        arc_e[nb] = k as u16;
-        nb += 1;
+        arcs_b.push_or_hold((k as u16, [cn, dn, dn.cross(cn)]), true);
     }
-    if nb == 0 {
+    let arcs_b = arcs_b.as_slice();
+    if arcs_b.is_empty() {
         return;
     }
     for (ea, e1) in a.edges.iter().enumerate() {
@@ -1178,15 +1172,11 @@ fn full_search(
             continue;
         }
         let bxa = an2.cross(an1);
-        for k in 0..nb {
-            let cba = arc_c[k].dot(bxa);
-            let dba = arc_d[k].dot(bxa);
-            let adc = an1.dot(arc_dxc[k]);
-            let bdc = an2.dot(arc_dxc[k]);
-            if !minkowski_face(cba, dba, adc, bdc) {
+        for &(eb, [cn, dn, dxc]) in arcs_b {
+            if !minkowski_face(cn.dot(bxa), dn.dot(bxa), an1.dot(dxc), an2.dot(dxc)) {
                 continue;
             }
-            let eb = arc_e[k] as usize;
+            let eb = eb as usize;
             if let Some((d, n)) = edge_axis(a, pa, b, pb, ea, eb) {
                 best.offer(d, n, Feature::Edges(ea as u16, eb as u16));
             }
