@@ -1297,7 +1297,7 @@ impl Assembly {
         Ok(())
     }
 
-    /// This assembly with its particles renumbered in space (see [`in_spatial_order`]), for an
+    /// This assembly with its particles renumbered in space (see `in_spatial_order`), for an
     /// assembly written before preparations did it. The state is the same, body by body.
     pub fn spatially_ordered(&self) -> Result<Assembly, AssemblyError> {
         let mut w = self.world()?;

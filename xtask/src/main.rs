@@ -27,7 +27,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Task {
-    /// Build every unit in release and package it as target/fmu/<modelIdentifier>.fmu.
+    /// Build every unit in release and package it as `target/fmu/<modelIdentifier>.fmu`.
     Fmu {
         /// Only these model identifiers (default: all units).
         #[arg(long = "only")]

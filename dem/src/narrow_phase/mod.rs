@@ -352,7 +352,7 @@ pub const LOCAL_SEARCH_EPS: f64 = 0.02;
 /// `MAX_VERTICES` = 64 vertices) and the edges of every vertex. Derived from the shape, kept
 /// outside every saved type: a face lies within the band of the local search when its mask is
 /// inside the band's vertex mask, one integer test instead of a walk over its loop; the band's
-/// edges are found from the edges of its vertices ([`Topology::band_edges`]).
+/// edges are found from the edges of its vertices (`Topology::band_edges`).
 ///
 /// It also holds what the exhaustive search prunes with: the radius of the largest sphere about
 /// the centroid inside the shape, and per edge `1/cos(θ/2)` of the angle θ between its two face

@@ -5,13 +5,13 @@
 //! both bodies, the ε band, its candidates and the local-minimum certificate. What the search
 //! decides is a set of strict inequalities between continuous functions of the two poses (band
 //! membership of every vertex, which candidate overlap is smallest, the certificate, the
-//! incident face). When the search keeps the cached feature, [`budget`] measures how far each
+//! incident face). When the search keeps the cached feature, `budget` measures how far each
 //! inequality is from flipping and divides by a bound on how fast it can change, giving two
 //! budgets: the pair's relative motion (m, any point of one body in the other's frame, from
 //! [`relative_steps`]; a face is watched from its own body, where its normal does not turn) and
 //! the bodies' rotation in one step (rad; the band is taken along the previous step's normal,
 //! which turns with the world). While both hold, the search would keep the feature again, so
-//! [`reevaluate`] computes only its overlap, normal and contact point, with the same arithmetic
+//! `reevaluate` computes only its overlap, normal and contact point, with the same arithmetic
 //! as the search: the state is the same bit for bit. The world's separation skip is the same
 //! idea for pairs that are apart.
 //!
