@@ -1411,29 +1411,31 @@ impl World {
             .iter()
             .map(|&b| self.slot[b as usize] as usize)
             .collect();
-        permute(&mut self.props, &p);
-        permute(&mut self.hot, &p);
-        permute(&mut self.loads, &p);
-        permute(&mut self.scratch.contact_force, &p);
-        permute(&mut self.scratch.contact_torque, &p);
-        for (k, &b) in order.iter().enumerate() {
-            self.slot[b as usize] = k as u32;
-        }
+        self.permute_outside_state(&p, order);
     }
 
     /// Moves every body in memory: new slot `k` holds what slot `p[k]` held, with its place in
     /// every contact pair (a pair whose bodies change order gets its history reversed). Ids
     /// move with their bodies (`state.order`); the caller makes the derived data afresh.
     fn permute_bodies(&mut self, p: &[usize]) {
+        self.state.permute(p);
+        let order = std::mem::take(&mut self.state.order);
+        self.permute_outside_state(p, &order);
+        self.state.order = order;
+    }
+
+    /// The per-body data the world keeps beside its state, in the order `p` (as
+    /// [`State::permute`] moves the state), and the slots of the ids, `order` being the new
+    /// memory order.
+    fn permute_outside_state(&mut self, p: &[usize], order: &[u32]) {
         permute(&mut self.props, p);
         permute(&mut self.hot, p);
         permute(&mut self.loads, p);
-        self.state.permute(p);
         let s = &mut self.scratch;
         permute(&mut s.rotation, p);
         permute(&mut s.contact_force, p);
         permute(&mut s.contact_torque, p);
-        for (k, &b) in self.state.order.iter().enumerate() {
+        for (k, &b) in order.iter().enumerate() {
             self.slot[b as usize] = k as u32;
         }
     }

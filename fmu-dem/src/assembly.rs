@@ -340,24 +340,18 @@ pub struct Assembly {
     pub subgrade: Option<Subgrade>,
 }
 
-/// Versions 1 and 2 of the file body (1 ends before `subgrade`), with the state of then.
+/// Version 2 of the file body: version 1 and the subgrade (postcard writes a nested struct's
+/// fields in line, so this reads the same bytes as the flat layout that was written).
 #[derive(Deserialize)]
 struct AssemblyV2 {
-    #[allow(dead_code)]
-    version: u32,
-    spec: PrepSpec,
-    shapes: Vec<LibraryShape>,
-    particles: Vec<Particle>,
-    walls: Vec<Wall>,
-    time_step: f64,
-    state: StateV1,
-    report: PrepReport,
+    body: AssemblyV1,
     subgrade: Option<Subgrade>,
 }
 
-/// Version 1 of the file body: version 2 without `subgrade`.
+/// Version 1 of the file body, with the state of then.
 #[derive(Deserialize)]
 struct AssemblyV1 {
+    #[allow(dead_code)]
     version: u32,
     spec: PrepSpec,
     shapes: Vec<LibraryShape>,
@@ -1303,8 +1297,7 @@ impl Assembly {
         let mut w = self.world()?;
         let mut out = self.clone();
         in_spatial_order(&mut w, &mut out.particles).map_err(eng("spatial order"))?;
-        let mut state = w.clone_state();
-        state.put_in_id_order();
+        let mut state = settled_state(&w);
         (state.time, state.step) = (self.state.time, self.state.step);
         out.state = state;
         Ok(out)
@@ -1497,21 +1490,14 @@ impl Assembly {
                 Ok(a)
             }
             1 | 2 => {
-                let a: AssemblyV2 = if v == 1 {
-                    let a: AssemblyV1 = postcard::from_bytes(bytes).map_err(corrupt)?;
-                    AssemblyV2 {
-                        version: a.version,
-                        spec: a.spec,
-                        shapes: a.shapes,
-                        particles: a.particles,
-                        walls: a.walls,
-                        time_step: a.time_step,
-                        state: a.state,
-                        report: a.report,
-                        subgrade: None,
-                    }
+                let (a, subgrade) = if v == 1 {
+                    (
+                        postcard::from_bytes::<AssemblyV1>(bytes).map_err(corrupt)?,
+                        None,
+                    )
                 } else {
-                    postcard::from_bytes(bytes).map_err(corrupt)?
+                    let a: AssemblyV2 = postcard::from_bytes(bytes).map_err(corrupt)?;
+                    (a.body, a.subgrade)
                 };
                 Ok(Assembly {
                     version: FORMAT_VERSION,
@@ -1522,7 +1508,7 @@ impl Assembly {
                     time_step: a.time_step,
                     state: a.state.into(),
                     report: a.report,
-                    subgrade: a.subgrade,
+                    subgrade,
                 })
             }
             _ => Err(file_err(format!(

@@ -604,3 +604,49 @@ fn spatial_order_renumbers_particles_and_keeps_their_state() {
     );
     assert!((f0 - f1).norm() < 1e-9 * f0.norm(), "{f0:?} against {f1:?}");
 }
+
+/// Every assembly format this build reads gives the same assembly: the shipped file (format 2),
+/// a format 1 file made from it (format 2 without the trailing subgrade, which is `None` in the
+/// shipped file: one zero byte in postcard), and the format 3 file `write` makes of it. An
+/// unknown version is refused with its number.
+#[test]
+fn assembly_formats_1_to_3_read_alike() {
+    let dir = std::env::temp_dir().join(format!("formats-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("resources/default.bin");
+    let bytes = std::fs::read(&shipped).unwrap();
+    assert_eq!(u32::from_le_bytes(bytes[16..20].try_into().unwrap()), 2);
+    let a = Assembly::read(&shipped).unwrap();
+    assert!(a.subgrade.is_none());
+    assert_eq!(
+        *bytes.last().unwrap(),
+        0,
+        "the shipped file ends with subgrade = None"
+    );
+    let mut v1 = bytes.clone();
+    v1.pop();
+    v1[16..20].copy_from_slice(&1u32.to_le_bytes());
+    let p1 = dir.join("v1.bin");
+    std::fs::write(&p1, &v1).unwrap();
+    assert_eq!(Assembly::read(&p1).unwrap(), a);
+    let p3 = dir.join("v3.bin");
+    a.write(&p3).unwrap();
+    let b3 = std::fs::read(&p3).unwrap();
+    assert_eq!(u32::from_le_bytes(b3[16..20].try_into().unwrap()), 3);
+    assert_eq!(Assembly::read(&p3).unwrap(), a);
+    // the state read from the old formats is in id order and counts as unsorted
+    assert!(a
+        .state
+        .order
+        .iter()
+        .enumerate()
+        .all(|(k, &b)| b as usize == k));
+    assert_eq!(a.state.steps_since_sort, u64::MAX);
+    let mut v9 = bytes;
+    v9[16..20].copy_from_slice(&9u32.to_le_bytes());
+    let p9 = dir.join("v9.bin");
+    std::fs::write(&p9, &v9).unwrap();
+    let e = Assembly::read(&p9).unwrap_err().to_string();
+    assert!(e.contains("version 9") && e.contains("1 to 3"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
