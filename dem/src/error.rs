@@ -94,6 +94,16 @@ pub enum DemError {
         /// Safety factor used.
         safety: f64,
     },
+    /// A body was given a NaN or infinite position, orientation or velocity.
+    #[error("body {body}: non-finite {what} {value:?}; give finite values in SI units")]
+    NonFiniteInput {
+        /// Body index.
+        body: usize,
+        /// "position", "orientation", "velocity" or "angular velocity".
+        what: &'static str,
+        /// The components given.
+        value: Vec<f64>,
+    },
     /// A force or torque became NaN or infinite.
     #[error("non-finite force or torque on body {body} at t = {time:.6e} s (step {step})")]
     NonFiniteForce {

@@ -964,7 +964,8 @@ impl World {
         &self.shapes
     }
 
-    /// Adds a body. Errors on an unknown shape or material, or invalid mass properties.
+    /// Adds a body. Errors on an unknown shape or material, invalid mass properties, or a
+    /// non-finite pose or velocity.
     pub fn add_body(&mut self, spec: BodySpec) -> Result<BodyId, DemError> {
         let id = self.props.len();
         let shape = self.shapes.get(spec.shape).ok_or(DemError::UnknownIndex {
@@ -992,6 +993,9 @@ impl World {
                 shape.principal_inertia() * (spec.density * s.powi(5)),
             ),
         };
+        Self::finite_pose(id, spec.position, spec.orientation)?;
+        Self::finite_velocity(id, spec.velocity, spec.angular_velocity)?;
+        Self::finite_motion(id, spec.motion)?;
         let ok = |x: f64| x > 0.0 && x.is_finite();
         if !(ok(mass) && ok(inertia.x) && ok(inertia.y) && ok(inertia.z)) {
             return Err(DemError::InvalidMass {
@@ -1093,7 +1097,9 @@ impl World {
 
     /// Changes how a body moves (e.g. hold the crosstie fixed while settling, then free it).
     pub fn set_motion(&mut self, body: BodyId, motion: Motion) -> Result<(), DemError> {
-        let body = self.slot_of(body)?;
+        let k = self.slot_of(body)?;
+        Self::finite_motion(body, motion)?;
+        let body = k;
         let p = &mut self.props[body];
         p.motion = motion;
         let dynamic = matches!(motion, Motion::Dynamic);
@@ -1130,7 +1136,9 @@ impl World {
         position: Vec3,
         orientation: Quat,
     ) -> Result<(), DemError> {
-        let body = self.slot_of(body)?;
+        let k = self.slot_of(body)?;
+        Self::finite_pose(body, position, orientation)?;
+        let body = k;
         let p = &self.props[body];
         self.state.position[body] = position;
         self.state.orientation[body] = orientation.mul(p.input_rotation).normalized();
@@ -1146,7 +1154,9 @@ impl World {
         velocity: Vec3,
         angular_velocity: Vec3,
     ) -> Result<(), DemError> {
-        let body = self.slot_of(body)?;
+        let k = self.slot_of(body)?;
+        Self::finite_velocity(body, velocity, angular_velocity)?;
+        let body = k;
         self.state.velocity[body] = velocity;
         self.state.angular_velocity[body] = angular_velocity;
         Ok(())
@@ -1248,6 +1258,42 @@ impl World {
     /// Constant data of a body.
     pub fn body(&self, b: BodyId) -> &BodyProps {
         &self.props[self.at(b)]
+    }
+
+    /// `Err(NonFiniteInput)` naming body `b` unless every component of `value` is finite.
+    fn finite(b: BodyId, what: &'static str, value: &[f64]) -> Result<(), DemError> {
+        if value.iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(DemError::NonFiniteInput {
+                body: b,
+                what,
+                value: value.to_vec(),
+            })
+        }
+    }
+
+    /// `finite` for a body's pose.
+    fn finite_pose(b: BodyId, x: Vec3, q: Quat) -> Result<(), DemError> {
+        Self::finite(b, "position", &x.to_array())?;
+        Self::finite(b, "orientation", &[q.w, q.x, q.y, q.z])
+    }
+
+    /// `finite` for the velocities of a prescribed motion.
+    fn finite_motion(b: BodyId, motion: Motion) -> Result<(), DemError> {
+        match motion {
+            Motion::Prescribed {
+                velocity,
+                angular_velocity,
+            } => Self::finite_velocity(b, velocity, angular_velocity),
+            _ => Ok(()),
+        }
+    }
+
+    /// `finite` for a body's velocity and angular velocity.
+    fn finite_velocity(b: BodyId, v: Vec3, w: Vec3) -> Result<(), DemError> {
+        Self::finite(b, "velocity", &v.to_array())?;
+        Self::finite(b, "angular velocity", &w.to_array())
     }
 
     /// Memory slot of body `b` (panics on an unknown id, as indexing does).

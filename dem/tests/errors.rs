@@ -244,3 +244,82 @@ fn non_finite_force_names_the_body_on_both_parallel_paths() {
         assert_eq!(w.state().step, 21);
     }
 }
+
+/// A NaN or infinite pose or velocity is refused where it is given, naming the body and what
+/// was wrong, and changes nothing: before, a NaN position had no pair to spoil and no speed to
+/// trip, so the body drifted on as NaN without an error.
+#[test]
+fn non_finite_poses_and_velocities_are_refused_naming_the_body() {
+    use dem::{Motion, Quat};
+    let mut w = world();
+    w.add_wall(Wall::new(Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0)))
+        .unwrap();
+    let s = w.add_shape(Shape::sphere(0.02));
+    for k in 0..3 {
+        w.add_body(BodySpec::new(s, Vec3::new(0.1 * k as f64, 0.0, 0.02)))
+            .unwrap();
+    }
+    let nan = Vec3::new(0.0, f64::NAN, 0.0);
+    let inf = Vec3::new(f64::INFINITY, 0.0, 0.0);
+    let what = |r: Result<_, DemError>| match r {
+        Err(DemError::NonFiniteInput { body, what, .. }) => (body, what),
+        other => panic!("expected NonFiniteInput, got {other:?}"),
+    };
+    // at creation: the id it would have had
+    assert_eq!(
+        what(w.add_body(BodySpec::new(s, nan)).map(|_| ())),
+        (3, "position")
+    );
+    let q = Quat {
+        w: f64::NAN,
+        ..Quat::IDENTITY
+    };
+    assert_eq!(
+        what(
+            w.add_body(BodySpec::new(s, Vec3::ZERO).orientation(q))
+                .map(|_| ())
+        ),
+        (3, "orientation")
+    );
+    assert_eq!(
+        what(
+            w.add_body(BodySpec::new(s, Vec3::ZERO).velocity(inf))
+                .map(|_| ())
+        ),
+        (3, "velocity")
+    );
+    let prescribed = Motion::Prescribed {
+        velocity: Vec3::ZERO,
+        angular_velocity: nan,
+    };
+    assert_eq!(
+        what(
+            w.add_body(BodySpec::new(s, Vec3::ZERO).motion(prescribed))
+                .map(|_| ())
+        ),
+        (3, "angular velocity")
+    );
+    assert_eq!(w.body_count(), 3, "nothing was added");
+    w.run(10).unwrap();
+    let before = postcard::to_allocvec(w.state()).unwrap();
+    // on a body of a running world
+    assert_eq!(what(w.set_pose(1, nan, Quat::IDENTITY)), (1, "position"));
+    assert_eq!(
+        what(w.set_velocity(2, Vec3::ZERO, inf)),
+        (2, "angular velocity")
+    );
+    assert_eq!(what(w.set_motion(0, prescribed)), (0, "angular velocity"));
+    assert_eq!(
+        postcard::to_allocvec(w.state()).unwrap(),
+        before,
+        "nothing changed"
+    );
+    // an unknown body is named as such first
+    assert!(matches!(
+        w.set_pose(7, nan, Quat::IDENTITY),
+        Err(DemError::UnknownIndex { index: 7, .. })
+    ));
+    let e = w.set_pose(1, nan, Quat::IDENTITY).unwrap_err().to_string();
+    assert!(e.contains("body 1") && e.contains("position"), "{e}");
+    w.run(10).unwrap();
+}
