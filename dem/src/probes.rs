@@ -71,6 +71,9 @@ pub struct Profile {
     pub ranged_passes: u64,
     /// Parallel force passes through the per-pair buffer, gathered per body.
     pub buffered_passes: u64,
+    /// Steps whose opening kick and drift the force pass before them did (`World::run`, free
+    /// spheres); their kick–drift pass was skipped.
+    pub drifts_ahead: u64,
 }
 
 impl Profile {

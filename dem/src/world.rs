@@ -385,6 +385,14 @@ struct Scratch {
     /// The kicked velocities of the ranged pass, swapped into the state after it.
     velocity_next: Vec<Vec3>,
     angular_velocity_next: Vec<Vec3>,
+    /// The next step's drifted positions, when the force pass of a step that is not the last
+    /// of its run did the next step's opening kick and drift (`World::run`, free spheres).
+    position_ahead: Vec<Vec3>,
+    /// Some(the next step's largest squared displacement since the list build) while
+    /// `position_ahead`, `velocity_next` and `angular_velocity_next` hold the next step's
+    /// drifted positions and half-kicked velocities; the state's velocities are then still
+    /// the ones the pass read, their closing kick pending (`World::close_pending_kick`).
+    ahead: Option<f64>,
     valid: bool,
 }
 
@@ -904,6 +912,7 @@ impl World {
             config.time_step_safety > 0.0 && config.time_step_safety <= 1.0,
             "must be in (0, 1]",
         )?;
+        check_gravity(config.gravity)?;
         for p in contacts.all() {
             check(
                 "normal_stiffness",
@@ -1226,9 +1235,11 @@ impl World {
         self.config.sort_every = every;
     }
 
-    /// Sets gravity (m/s²).
-    pub fn set_gravity(&mut self, g: Vec3) {
+    /// Sets gravity (m/s²); a NaN or infinite component is refused (`InvalidParameter`).
+    pub fn set_gravity(&mut self, g: Vec3) -> Result<(), DemError> {
+        check_gravity(g)?;
         self.config.gravity = g;
+        Ok(())
     }
 
     /// Contact table (read).
@@ -1538,7 +1549,7 @@ impl World {
             // the state back untouched, so the run continues bit-identically.
             let saved = self.state.clone();
             let profile = self.profile;
-            let r = self.compute_forces(0.0, None);
+            let r = self.compute_forces(0.0, None, false);
             self.state = saved;
             self.profile = profile;
             // the separation bounds belong to the caches just discarded
@@ -1775,6 +1786,7 @@ impl World {
         s.contact_torque.resize(n, Vec3::ZERO);
         s.velocity_next.resize(n, Vec3::ZERO);
         s.angular_velocity_next.resize(n, Vec3::ZERO);
+        s.position_ahead.resize(n, Vec3::ZERO);
         s.motion.clear();
         s.motion.resize(n, 0.0);
         s.apart_until.clear();
@@ -1796,7 +1808,7 @@ impl World {
         if self.state.forces_valid {
             // bodies were added to a running world: recompute forces without time passing
         }
-        self.compute_forces(0.0, None)?;
+        self.compute_forces(0.0, None, false)?;
         self.check_initial_overlaps()?;
         self.state.forces_valid = true;
         self.prepared = true;
@@ -1842,7 +1854,16 @@ impl World {
     /// each pair's force straight into the per-body sums in list order, which is that order
     /// (the list is sorted by (i, j)); several threads write per-pair results and gather them
     /// per body. Both give the same bits.
-    fn compute_forces(&mut self, dt_shear: f64, kick: Option<f64>) -> Result<f64, DemError> {
+    ///
+    /// With `ahead` (a world of free spheres, a step that is not the last of its run), the
+    /// ranged and one-thread passes also do the next step's opening kick and drift
+    /// (`Scratch::ahead`); the buffered and profiled paths leave them to the next step.
+    fn compute_forces(
+        &mut self,
+        dt_shear: f64,
+        kick: Option<f64>,
+        ahead: bool,
+    ) -> Result<f64, DemError> {
         if !self.scratch.valid {
             self.build_sum_index();
         }
@@ -1859,6 +1880,7 @@ impl World {
             wall_pairs,
             force,
             torque,
+            verlet_position,
             ..
         } = &mut self.state;
         let Scratch {
@@ -1881,6 +1903,8 @@ impl World {
             cross_out,
             velocity_next,
             angular_velocity_next,
+            position_ahead,
+            ahead: next_ahead,
             ..
         } = &mut self.scratch;
         let pass = BodyPass {
@@ -1894,6 +1918,13 @@ impl World {
             props: &self.props,
             hot: &self.hot,
             kick,
+            drift: match kick {
+                Some(_) if ahead && !self.profiling => Some(Drift {
+                    dt: self.config.time_step,
+                    verlet_position: &*verlet_position,
+                }),
+                _ => None,
+            },
         };
         let ctx = Ctx {
             hot: &self.hot,
@@ -2030,6 +2061,7 @@ impl World {
                         torque,
                         velocity: velocity_next,
                         angular_velocity: angular_velocity_next,
+                        position_ahead,
                     };
                     let done = if serial {
                         close_range(&ctx, &pass, 0, lists, sums, Crossing::NONE)
@@ -2041,13 +2073,18 @@ impl World {
                         self.profile.ranged_passes += 1;
                         done
                     };
-                    std::mem::swap(velocity, velocity_next);
-                    std::mem::swap(angular_velocity, angular_velocity_next);
+                    if pass.drift.is_some() {
+                        // the next step's velocities stay beside the ones read (see `ahead`)
+                        *next_ahead = Some(done.2);
+                    } else {
+                        std::mem::swap(velocity, velocity_next);
+                        std::mem::swap(angular_velocity, angular_velocity_next);
+                    }
                     // the fused pass is booked as narrow phase + law, its force sum included
                     self.profile.narrow_phase += t0.elapsed().as_secs_f64();
                     self.scratch.pair_forces_current = self.record_forces;
                     self.scratch.wall_forces_current = true;
-                    return finish_check(done, &self.state);
+                    return finish_check((done.0, done.1), &self.state);
                 }
                 // too many pairs cross the ranges: every pair to the buffer, gathered per body
                 buffered = true;
@@ -2127,16 +2164,23 @@ impl World {
     /// Advances `n` steps. The loop runs inside one rayon scope so that the parallel stages of
     /// small worlds do not pay a thread hand-over per stage.
     pub fn run(&mut self, n: u64) -> Result<(), DemError> {
-        rayon::scope(|s| {
+        // a world of free spheres: each step but the last does the next one's kick and drift
+        // in its force pass (`Scratch::ahead`), while the data are in cache
+        let ahead = n > 1 && self.hot.iter().all(|k| k.plain_sphere);
+        self.scratch.ahead = None;
+        let r = rayon::scope(|s| {
             let _awake = (n >= KEEP_AWAKE_STEPS).then(|| KeepAwake::spawn(s));
-            for _ in 0..n {
-                self.step_inner()?;
+            for k in 0..n {
+                self.step_inner(ahead && k + 1 < n)?;
             }
             Ok(())
-        })
+        });
+        self.scratch.ahead = None;
+        r
     }
 
-    fn step_inner(&mut self) -> Result<(), DemError> {
+    /// One step; with `ahead`, its force pass does the next step's kick and drift where it can.
+    fn step_inner(&mut self, ahead: bool) -> Result<(), DemError> {
         self.prepare()?;
         if self.scratch.motion.len() != self.props.len() {
             self.build_sum_index();
@@ -2145,8 +2189,15 @@ impl World {
         let h = 0.5 * dt;
         let t0 = Instant::now();
         // kick, drift, and the largest displacement since the last list build, in one pass
-        // (squared: largest |Δx|² since the build)
-        let moved = {
+        // (squared: largest |Δx|² since the build), unless the last force pass did them
+        let moved = if let Some(moved) = self.scratch.ahead.take() {
+            let (state, s) = (&mut self.state, &mut self.scratch);
+            std::mem::swap(&mut state.position, &mut s.position_ahead);
+            std::mem::swap(&mut state.velocity, &mut s.velocity_next);
+            std::mem::swap(&mut state.angular_velocity, &mut s.angular_velocity_next);
+            self.profile.drifts_ahead += 1;
+            moved
+        } else {
             let State {
                 position,
                 orientation,
@@ -2213,9 +2264,12 @@ impl World {
         }
         self.profile.broad_phase += t1.elapsed().as_secs_f64();
         // forces at the new configuration, summed per body, and the closing half kick
-        let vmax2 = self.compute_forces(dt, Some(h))?;
+        let vmax2 = self.compute_forces(dt, Some(h), ahead).inspect_err(|_| {
+            self.close_pending_kick();
+        })?;
         self.profile.steps += 1;
         if !(vmax2 <= self.config.speed_limit * self.config.speed_limit) {
+            self.close_pending_kick();
             let (body, speed) = self
                 .state
                 .velocity
@@ -2245,6 +2299,34 @@ impl World {
             }
         }
         Ok(())
+    }
+
+    /// Drops a kick and drift done ahead (`Scratch::ahead`) and does the closing half kick it
+    /// left pending, as the force pass would have done it (not for a body whose force is not
+    /// finite), so that the state is the one an unfused step leaves, bit for bit.
+    fn close_pending_kick(&mut self) {
+        if self.scratch.ahead.take().is_none() {
+            return;
+        }
+        let h = 0.5 * self.config.time_step;
+        let State {
+            velocity,
+            angular_velocity,
+            force,
+            torque,
+            ..
+        } = &mut self.state;
+        for (b, (v, w)) in velocity
+            .iter_mut()
+            .zip(angular_velocity.iter_mut())
+            .enumerate()
+        {
+            let (f, t, k) = (force[b], torque[b], &self.hot[b]);
+            if f.is_finite() && t.is_finite() {
+                *v += f * (h * k.inv_mass);
+                *w += t * (h * k.inv_inertia_max);
+            }
+        }
     }
 
     /// Computes forces at the current configuration without advancing (e.g. after building a
@@ -2376,6 +2458,16 @@ struct BodyPass<'a> {
     hot: &'a [Hot],
     /// Closing half kick `h` (s), none at preparation.
     kick: Option<f64>,
+    /// The next step's opening half kick and drift of free spheres, done after the closing
+    /// kick (see `Scratch::ahead`).
+    drift: Option<Drift<'a>>,
+}
+
+/// What the kick and drift done ahead read: the step (s) and the positions at the list build.
+#[derive(Clone, Copy)]
+struct Drift<'a> {
+    dt: f64,
+    verlet_position: &'a [Vec3],
 }
 
 impl BodyPass<'_> {
@@ -2519,6 +2611,10 @@ struct Sums<'a> {
     torque: &'a mut [Vec3],
     velocity: &'a mut [Vec3],
     angular_velocity: &'a mut [Vec3],
+    /// The next step's drifted positions (`Scratch::ahead`), written with `BodyPass::drift`,
+    /// which then puts the next step's half-kicked velocities into `velocity` and
+    /// `angular_velocity` instead of the closed ones.
+    position_ahead: &'a mut [Vec3],
 }
 
 /// The parallel force pass over `split`'s body ranges (the order is explained in `split`):
@@ -2533,7 +2629,7 @@ fn ranged_pass(
     cross_out: &mut [PairOut],
     l: Lists,
     sums: Sums,
-) -> ((usize, f64), Vec<f64>) {
+) -> ((usize, f64, f64), Vec<f64>) {
     let cross = &split.cross;
     let record = l.record;
     if !cross.is_empty() {
@@ -2590,6 +2686,7 @@ fn ranged_pass(
         .zip(pieces(sums.torque, bodies))
         .zip(pieces(sums.velocity, bodies))
         .zip(pieces(sums.angular_velocity, bodies))
+        .zip(pieces(sums.position_ahead, bodies))
         .collect::<Vec<_>>();
     let ranges: Vec<_> = pieces(l.pairs, &at)
         .into_par_iter()
@@ -2604,8 +2701,11 @@ fn ranged_pass(
             |(c, ((((((pairs, pair_force), apart_until), track), wall_pairs), wall_out), body))| {
                 let t0 = Instant::now();
                 let (
-                    ((((contact_force, contact_torque), force), torque), velocity),
-                    angular_velocity,
+                    (
+                        ((((contact_force, contact_torque), force), torque), velocity),
+                        angular_velocity,
+                    ),
+                    position_ahead,
                 ) = body;
                 let done = close_range(
                     ctx,
@@ -2627,6 +2727,7 @@ fn ranged_pass(
                         torque,
                         velocity,
                         angular_velocity,
+                        position_ahead,
                     },
                     Crossing {
                         cross,
@@ -2640,8 +2741,8 @@ fn ranged_pass(
             },
         )
         .collect::<Vec<_>>();
-    let done = ranges.iter().fold((usize::MAX, 0.0), |a, (b, _)| {
-        (a.0.min(b.0), nan_max(a.1, b.1))
+    let done = ranges.iter().fold((usize::MAX, 0.0, 0.0), |a, (b, _)| {
+        (a.0.min(b.0), nan_max(a.1, b.1), nan_max(a.2, b.2))
     });
     (done, ranges.into_iter().map(|(_, t)| t).collect())
 }
@@ -2681,7 +2782,7 @@ fn close_range(
     mut l: Lists,
     sums: Sums,
     crossing: Crossing,
-) -> (usize, f64) {
+) -> (usize, f64, f64) {
     let Sums {
         contact_force: cf,
         contact_torque: ct,
@@ -2689,6 +2790,7 @@ fn close_range(
         torque,
         velocity,
         angular_velocity,
+        position_ahead,
     } = sums;
     let (at, wall_at) = (pass.first_start[m] as usize, pass.wall_start[m] as usize);
     cf.fill(Vec3::ZERO);
@@ -2711,7 +2813,7 @@ fn close_range(
     };
     let mut next = next_at(out);
     let (mut k, mut kw) = (0, 0);
-    let mut done = (usize::MAX, 0.0);
+    let mut done = (usize::MAX, 0.0, 0.0);
     let n = force.len();
     for b0 in (0..n).step_by(CLOSE_BLOCK) {
         let b1 = (b0 + CLOSE_BLOCK).min(n);
@@ -2748,9 +2850,19 @@ fn close_range(
                 &mut v,
                 &mut w,
             );
+            done = (done.0.min(r.0), nan_max(done.1, r.1), done.2);
+            if let (Some(d), Some(h)) = (pass.drift, pass.kick) {
+                // the next step's `half_kick` and `drift` of a free sphere, as the kick–drift
+                // pass does them: every pair reading this body is done
+                let k = &ctx.hot[b];
+                v += force[lb] * (h * k.inv_mass);
+                w += torque[lb] * (h * k.inv_inertia_max);
+                let x = ctx.position[b] + v * d.dt;
+                position_ahead[lb] = x;
+                done.2 = nan_max(done.2, (x - d.verlet_position[b]).norm_squared());
+            }
             velocity[lb] = v;
             angular_velocity[lb] = w;
-            done = (done.0.min(r.0), nan_max(done.1, r.1));
         }
     }
     done
@@ -2814,6 +2926,19 @@ fn finish_check((bad, vmax2): (usize, f64), state: &State) -> Result<f64, DemErr
         });
     }
     Ok(vmax2)
+}
+
+/// Gravity must be finite: a NaN component would stop the first step with a non-finite force
+/// on every body instead of naming the setting.
+fn check_gravity(g: Vec3) -> Result<(), DemError> {
+    match [g.x, g.y, g.z].into_iter().find(|c| !c.is_finite()) {
+        Some(value) => Err(DemError::InvalidParameter {
+            name: "gravity",
+            value,
+            reason: "every component must be finite (m/s²)",
+        }),
+        None => Ok(()),
+    }
 }
 
 /// `max` that propagates NaN (a NaN anywhere must trip the stability checks), as a select:

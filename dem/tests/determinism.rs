@@ -42,6 +42,59 @@ fn spheres_are_bit_identical_for_one_and_two_threads() {
     assert_eq!(a, b);
 }
 
+/// A run of free spheres does each step's kick and drift in the force pass before it
+/// (`Profile::drifts_ahead`); the steps come out as those of `step()`, which does them in their
+/// own pass, bit for bit, on one and two threads, across list rebuilds and spatial sorts.
+#[test]
+fn a_run_of_spheres_gives_the_bits_of_its_single_steps() {
+    // the pour in contact first, then 2,500 steps compared
+    let mut poured = scene(ParticleKind::Sphere, 1500);
+    poured.run(9000).unwrap();
+    let start = poured.clone_state();
+    let from_start = || {
+        let mut w = scene(ParticleKind::Sphere, 1500);
+        w.restore(start.clone()).unwrap();
+        w.set_sort_every(500);
+        w.reset_profile();
+        w
+    };
+    let steps = 2500;
+    let mut states = Vec::new();
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let (run, profile, stepped) = pool.install(|| {
+            let mut w = from_start();
+            w.run(steps).unwrap();
+            let profile = *w.profile();
+            let mut s = from_start();
+            for _ in 0..steps {
+                s.step().unwrap();
+            }
+            assert_eq!(
+                s.profile().drifts_ahead,
+                0,
+                "a single step has no next step"
+            );
+            (w.clone_state(), profile, s.clone_state())
+        });
+        assert_eq!(
+            profile.drifts_ahead,
+            steps - 1,
+            "{threads} thread(s): {profile:?}"
+        );
+        assert!(profile.rebuilds > 2 && profile.sorts > 2, "{profile:?}");
+        if threads == 2 {
+            assert!(profile.ranged_passes > 0, "{profile:?}");
+        }
+        assert!(run == stepped, "{threads} thread(s): run and steps differ");
+        states.push(postcard::to_allocvec(&run).unwrap());
+    }
+    assert_eq!(states[0], states[1], "1 vs 2 threads");
+}
+
 #[test]
 fn restored_state_continues_exactly_and_serializes_byte_exactly() {
     let kind = ParticleKind::Polyhedron {
@@ -103,9 +156,9 @@ fn ranged_and_buffered_force_passes_give_the_one_thread_bits() {
     let pile = || scene(kind, 400);
     let mut settled = pile();
     // a pile in 0.34 s: ten times gravity while the stones fall, then the real one
-    settled.set_gravity(Vec3::new(0.0, 0.0, -98.1));
+    settled.set_gravity(Vec3::new(0.0, 0.0, -98.1)).unwrap();
     settled.run(14000).unwrap();
-    settled.set_gravity(Vec3::new(0.0, 0.0, -9.81));
+    settled.set_gravity(Vec3::new(0.0, 0.0, -9.81)).unwrap();
     settled.run(3000).unwrap();
     let n = settled.body_count();
     let positions: Vec<Vec3> = (0..n).map(|b| settled.position(b)).collect();

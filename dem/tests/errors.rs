@@ -177,6 +177,60 @@ fn kinetic_energy_blow_up_stops_with_a_diagnostic() {
     }
 }
 
+/// A run of free spheres that goes unstable in a step whose force pass already did the next
+/// step's kick and drift stops as single steps do: same error, and the state they leave, bit
+/// for bit (the pending closing kick is done, the drift ahead dropped). Gravity is a setting:
+/// a NaN component is refused by name.
+#[test]
+fn an_unstable_run_of_spheres_stops_as_single_steps_do() {
+    let build = || {
+        let mut w = world();
+        let s = w.add_shape(Shape::sphere(0.02));
+        for k in 0..40 {
+            let x = Vec3::new(0.05 * (k % 8) as f64, 0.05 * (k / 8) as f64, 0.0);
+            w.add_body(BodySpec::new(s, x)).unwrap();
+        }
+        // free fall at 10⁵ m/s²: past the speed limit (50 m/s) within a few hundred steps
+        w.set_gravity(Vec3::new(0.0, 0.0, -1e5)).unwrap();
+        w
+    };
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut run = build();
+            let e_run = run.run(100_000).unwrap_err();
+            assert!(run.profile().drifts_ahead > 10, "{:?}", run.profile());
+            let mut stepped = build();
+            let e_step = loop {
+                if let Err(e) = stepped.step() {
+                    break e;
+                }
+            };
+            assert!(matches!(e_run, DemError::Unstable { .. }), "{e_run}");
+            assert_eq!(e_run, e_step);
+            assert!(
+                run.clone_state() == stepped.clone_state(),
+                "{threads} thread(s)"
+            );
+        });
+    }
+    let mut w = build();
+    let e = w.set_gravity(Vec3::new(0.0, f64::NAN, -9.81)).unwrap_err();
+    assert!(e.to_string().contains("gravity"), "{e}");
+    assert_eq!(w.config().gravity, Vec3::new(0.0, 0.0, -1e5));
+    let bad = SimConfig {
+        gravity: Vec3::new(f64::INFINITY, 0.0, 0.0),
+        ..SimConfig::default()
+    };
+    let Err(e) = World::new(bad, ContactTable::uniform(1, ContactParams::ballast())) else {
+        panic!("an infinite gravity must be refused");
+    };
+    assert!(e.to_string().contains("gravity"), "{e}");
+}
+
 /// The parallel force passes report a non-finite force as the serial one does, naming the
 /// body: the ranged pass (a lattice numbered row by row, few pairs crossing the ranges) and the
 /// buffered one (the same lattice numbered at random).
