@@ -71,7 +71,8 @@ impl Vec3 {
     /// True when every component is finite.
     #[inline]
     pub fn is_finite(self) -> bool {
-        self.x.is_finite() && self.y.is_finite() && self.z.is_finite()
+        // `&`, not `&&`: three compares and no branches (this runs for every body and step)
+        self.x.is_finite() & self.y.is_finite() & self.z.is_finite()
     }
     /// Largest absolute component.
     #[inline]

@@ -2471,6 +2471,14 @@ struct Drift<'a> {
 }
 
 impl BodyPass<'_> {
+    /// Whether body `b` has a listed pair or wall: local damping acts only on bodies in
+    /// contact, so that free flight is not slowed down.
+    #[inline]
+    fn listed(&self, b: usize) -> bool {
+        let (fs, ss, ws) = (self.first_start, self.second_start, self.wall_start);
+        fs[b] != fs[b + 1] || ss[b] != ss[b + 1] || ws[b] != ws[b + 1]
+    }
+
     /// Total force and torque of body `b` from its contact sums `cf`, `ct` (gravity, point
     /// loads, local damping of bodies in contact), stored in `f_out`, `t_out`, then the
     /// closing half kick of `v`, `w`. Returns `(b, 0)` for a non-finite total, else
@@ -2489,14 +2497,12 @@ impl BodyPass<'_> {
     ) -> (usize, f64) {
         let (mut f, mut t) = (cf, ct);
         let (alpha, gravity) = (self.alpha, self.gravity);
-        let (fs, ss, ws) = (self.first_start, self.second_start, self.wall_start);
-        // only bodies in contact: free flight must not be slowed down
-        let listed = || fs[b] != fs[b + 1] || ss[b] != ss[b + 1] || ws[b] != ws[b + 1];
         let k = &self.hot[b];
         if k.plain_sphere {
             // the general branch below for a free sphere, same arithmetic
             f += gravity * k.mass;
-            if alpha > 0.0 && listed() && (cf.norm_squared() > 0.0 || ct.norm_squared() > 0.0) {
+            if alpha > 0.0 && self.listed(b) && (cf.norm_squared() > 0.0 || ct.norm_squared() > 0.0)
+            {
                 f = local_damping(f, *v, alpha);
                 t = local_damping(t, *w, alpha);
             }
@@ -2521,7 +2527,8 @@ impl BodyPass<'_> {
                 f += l.force;
                 t += self.rotation[b].mul_vec(l.point).cross(l.force);
             }
-            if alpha > 0.0 && listed() && (cf.norm_squared() > 0.0 || ct.norm_squared() > 0.0) {
+            if alpha > 0.0 && self.listed(b) && (cf.norm_squared() > 0.0 || ct.norm_squared() > 0.0)
+            {
                 f = local_damping(f, *v, alpha);
                 t = local_damping(t, *w, alpha);
             }
