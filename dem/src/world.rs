@@ -2540,7 +2540,11 @@ impl BodyPass<'_> {
         }
         match self.kick {
             Some(h) => {
-                half_kick(p, &self.rotation[b], f, t, h, v, w);
+                // through copies: `half_kick` may stay a call, and `v`, `w` must not have
+                // their address taken (they would live on the stack on the sphere path too)
+                let (mut v2, mut w2) = (*v, *w);
+                half_kick(p, &self.rotation[b], f, t, h, &mut v2, &mut w2);
+                (*v, *w) = (v2, w2);
                 (usize::MAX, v.norm_squared())
             }
             None => (usize::MAX, 0.0),
