@@ -626,7 +626,8 @@ impl Ctx<'_> {
             &self.topology[pi.shape as usize],
             &self.topology[pj.shape as usize],
         );
-        let (pose_i, pose_j) = (self.pose(i), self.pose(j));
+        let pose_i = self.pose(i);
+        let pose_j = self.pose(j);
         let found = if self.reuse {
             let steps = relative_steps(
                 [pose_i.x, pose_j.x],
