@@ -507,6 +507,15 @@ struct Hot {
 }
 
 impl Hot {
+    /// Half kick `h` (s) of a free sphere by force `f` and torque `t`: `v += h F/m`,
+    /// `ω += h τ/J`, what `half_kick` does for it. Every pass that kicks one calls this, so
+    /// that fused and single steps give the same bits.
+    #[inline(always)]
+    fn kick(&self, f: Vec3, t: Vec3, h: f64, v: &mut Vec3, w: &mut Vec3) {
+        *v += f * (h * self.inv_mass);
+        *w += t * (h * self.inv_inertia_max);
+    }
+
     fn of(p: &BodyProps, loads: &[PointLoad]) -> Hot {
         let j = p.inertia;
         Hot {
@@ -2225,8 +2234,7 @@ impl World {
                     let k = &hot[b];
                     if k.plain_sphere {
                         // `half_kick` and `drift` of a free sphere, same arithmetic
-                        *v += force[b] * (h * k.inv_mass);
-                        *w += torque[b] * (h * k.inv_inertia_max);
+                        k.kick(force[b], torque[b], h, v, w);
                         *x += *v * dt;
                         return (*x - verlet_position[b]).norm_squared();
                     }
@@ -2324,8 +2332,7 @@ impl World {
         {
             let (f, t, k) = (force[b], torque[b], &self.hot[b]);
             if f.is_finite() && t.is_finite() {
-                *v += f * (h * k.inv_mass);
-                *w += t * (h * k.inv_inertia_max);
+                k.kick(f, t, h, v, w);
             }
         }
     }
@@ -2514,8 +2521,7 @@ impl BodyPass<'_> {
             }
             return match self.kick {
                 Some(h) => {
-                    *v += f * (h * k.inv_mass);
-                    *w += t * (h * k.inv_inertia_max);
+                    k.kick(f, t, h, v, w);
                     (usize::MAX, v.norm_squared())
                 }
                 None => (usize::MAX, 0.0),
@@ -2867,8 +2873,7 @@ fn close_range(
                 // the next step's `half_kick` and `drift` of a free sphere, as the kick–drift
                 // pass does them: every pair reading this body is done
                 let k = &ctx.hot[b];
-                v += force[lb] * (h * k.inv_mass);
-                w += torque[lb] * (h * k.inv_inertia_max);
+                k.kick(force[lb], torque[lb], h, &mut v, &mut w);
                 let x = ctx.position[b] + v * d.dt;
                 position_ahead[lb] = x;
                 done.2 = nan_max(done.2, (x - d.verlet_position[b]).norm_squared());
