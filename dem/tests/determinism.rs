@@ -44,7 +44,8 @@ fn spheres_are_bit_identical_for_one_and_two_threads() {
 
 /// A run of free spheres does each step's kick and drift in the force pass before it
 /// (`Profile::drifts_ahead`); the steps come out as those of `step()`, which does them in their
-/// own pass, bit for bit, on one and two threads, across list rebuilds and spatial sorts.
+/// own pass, bit for bit, on one, two and three threads, across list rebuilds and spatial
+/// sorts.
 #[test]
 fn a_run_of_spheres_gives_the_bits_of_its_single_steps() {
     // the pour in contact first, then 2,500 steps compared
@@ -60,7 +61,7 @@ fn a_run_of_spheres_gives_the_bits_of_its_single_steps() {
     };
     let steps = 2500;
     let mut states = Vec::new();
-    for threads in [1, 2] {
+    for threads in [1, 2, 3] {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
@@ -86,13 +87,14 @@ fn a_run_of_spheres_gives_the_bits_of_its_single_steps() {
             "{threads} thread(s): {profile:?}"
         );
         assert!(profile.rebuilds > 2 && profile.sorts > 2, "{profile:?}");
-        if threads == 2 {
+        if threads > 1 {
             assert!(profile.ranged_passes > 0, "{profile:?}");
         }
         assert!(run == stepped, "{threads} thread(s): run and steps differ");
         states.push(postcard::to_allocvec(&run).unwrap());
     }
     assert_eq!(states[0], states[1], "1 vs 2 threads");
+    assert_eq!(states[0], states[2], "1 vs 3 threads");
 }
 
 #[test]
