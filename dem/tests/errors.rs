@@ -186,8 +186,11 @@ fn an_unstable_run_of_spheres_stops_as_single_steps_do() {
     let build = || {
         let mut w = world();
         let s = w.add_shape(Shape::sphere(0.02));
-        for k in 0..40 {
-            let x = Vec3::new(0.05 * (k % 8) as f64, 0.05 * (k / 8) as f64, 0.0);
+        // a 10 × 10 × 8 lattice of spheres just touching: enough listed pairs for the ranged
+        // pass on two threads
+        for k in 0..800 {
+            let (i, j, l) = (k % 10, (k / 10) % 10, k / 100);
+            let x = Vec3::new(i as f64, j as f64, l as f64) * 0.04;
             w.add_body(BodySpec::new(s, x)).unwrap();
         }
         // free fall at 10⁵ m/s²: past the speed limit (50 m/s) within a few hundred steps
@@ -202,7 +205,11 @@ fn an_unstable_run_of_spheres_stops_as_single_steps_do() {
         pool.install(|| {
             let mut run = build();
             let e_run = run.run(100_000).unwrap_err();
-            assert!(run.profile().drifts_ahead > 10, "{:?}", run.profile());
+            let p = *run.profile();
+            assert!(p.drifts_ahead > 10, "{p:?}");
+            if threads == 2 {
+                assert!(p.ranged_passes > 10, "{p:?}");
+            }
             let mut stepped = build();
             let e_step = loop {
                 if let Err(e) = stepped.step() {
