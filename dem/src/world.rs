@@ -1118,8 +1118,7 @@ impl World {
     pub fn set_motion(&mut self, body: BodyId, motion: Motion) -> Result<(), DemError> {
         let k = self.slot_of(body)?;
         Self::finite_motion(body, motion)?;
-        let body = k;
-        let p = &mut self.props[body];
+        let p = &mut self.props[k];
         p.motion = motion;
         let dynamic = matches!(motion, Motion::Dynamic);
         p.inv_mass = if dynamic { 1.0 / p.mass } else { 0.0 };
@@ -1128,18 +1127,18 @@ impl World {
         } else {
             Vec3::ZERO
         };
-        self.hot[body] = Hot::of(p, &self.loads[body]);
+        self.hot[k] = Hot::of(p, &self.loads[k]);
         match motion {
             Motion::Fixed => {
-                self.state.velocity[body] = Vec3::ZERO;
-                self.state.angular_velocity[body] = Vec3::ZERO;
+                self.state.velocity[k] = Vec3::ZERO;
+                self.state.angular_velocity[k] = Vec3::ZERO;
             }
             Motion::Prescribed {
                 velocity,
                 angular_velocity,
             } => {
-                self.state.velocity[body] = velocity;
-                self.state.angular_velocity[body] = angular_velocity;
+                self.state.velocity[k] = velocity;
+                self.state.angular_velocity[k] = angular_velocity;
             }
             Motion::Dynamic => {}
         }
@@ -1157,10 +1156,9 @@ impl World {
     ) -> Result<(), DemError> {
         let k = self.slot_of(body)?;
         Self::finite_pose(body, position, orientation)?;
-        let body = k;
-        let p = &self.props[body];
-        self.state.position[body] = position;
-        self.state.orientation[body] = orientation.mul(p.input_rotation).normalized();
+        let p = &self.props[k];
+        self.state.position[k] = position;
+        self.state.orientation[k] = orientation.mul(p.input_rotation).normalized();
         self.prepared = false;
         self.needs_rebuild = true;
         Ok(())
@@ -1175,9 +1173,8 @@ impl World {
     ) -> Result<(), DemError> {
         let k = self.slot_of(body)?;
         Self::finite_velocity(body, velocity, angular_velocity)?;
-        let body = k;
-        self.state.velocity[body] = velocity;
-        self.state.angular_velocity[body] = angular_velocity;
+        self.state.velocity[k] = velocity;
+        self.state.angular_velocity[k] = angular_velocity;
         Ok(())
     }
 
@@ -1382,18 +1379,18 @@ impl World {
     /// Sum of contact forces on a body at the last force evaluation (N); valid right after
     /// `restore` too.
     pub fn contact_force(&self, b: BodyId) -> Vec3 {
-        self.scratch
-            .contact_force
-            .get(self.slot.get(b).map_or(usize::MAX, |&k| k as usize))
+        self.slot_of(b)
+            .ok()
+            .and_then(|k| self.scratch.contact_force.get(k))
             .copied()
             .unwrap_or(Vec3::ZERO)
     }
 
     /// Sum of contact torques about the centroid at the last force evaluation (N·m).
     pub fn contact_torque(&self, b: BodyId) -> Vec3 {
-        self.scratch
-            .contact_torque
-            .get(self.slot.get(b).map_or(usize::MAX, |&k| k as usize))
+        self.slot_of(b)
+            .ok()
+            .and_then(|k| self.scratch.contact_torque.get(k))
             .copied()
             .unwrap_or(Vec3::ZERO)
     }
@@ -2085,7 +2082,7 @@ impl World {
                     };
                     if pass.drift.is_some() {
                         // the next step's velocities stay beside the ones read (see `ahead`)
-                        *next_ahead = Some(done.2);
+                        *next_ahead = Some(done.moved2);
                     } else {
                         std::mem::swap(velocity, velocity_next);
                         std::mem::swap(angular_velocity, angular_velocity_next);
@@ -2094,7 +2091,7 @@ impl World {
                     self.profile.narrow_phase += t0.elapsed().as_secs_f64();
                     self.scratch.pair_forces_current = self.record_forces;
                     self.scratch.wall_forces_current = true;
-                    return finish_check((done.0, done.1), &self.state);
+                    return finish_check(done, &self.state);
                 }
                 // too many pairs cross the ranges: every pair to the buffer, gathered per body
                 buffered = true;
@@ -2126,7 +2123,7 @@ impl World {
         let gathered = buffered || (self.profiling && !serial);
         let (pair_force, pair_torque) = (&*pair_force, &*pair_torque);
         let (wall_out, second_list) = (&*wall_out, &*second_list);
-        let (bad, vmax2) = force
+        let done = force
             .par_iter_mut()
             .zip(torque.par_iter_mut())
             .zip(contact_force.par_iter_mut())
@@ -2156,14 +2153,11 @@ impl World {
                 }
                 pass.finish(b, *cf, *ct, f_out, t_out, v, w)
             })
-            .reduce(
-                || (usize::MAX, 0.0),
-                |a, b| (a.0.min(b.0), nan_max(a.1, b.1)),
-            );
+            .reduce(|| Closed::NONE, Closed::join);
         self.profile.force_sum += t3.elapsed().as_secs_f64();
         self.scratch.pair_forces_current = gathered || self.profiling || self.record_forces;
         self.scratch.wall_forces_current = true;
-        finish_check((bad, vmax2), &self.state)
+        finish_check(done, &self.state)
     }
 
     /// Advances one time step.
@@ -2489,8 +2483,8 @@ impl BodyPass<'_> {
 
     /// Total force and torque of body `b` from its contact sums `cf`, `ct` (gravity, point
     /// loads, local damping of bodies in contact), stored in `f_out`, `t_out`, then the
-    /// closing half kick of `v`, `w`. Returns `(b, 0)` for a non-finite total, else
-    /// `(usize::MAX, |v|²)`.
+    /// closing half kick of `v`, `w`. Returns `b` as the bad body for a non-finite total, else
+    /// `|v|²` as the squared speed.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn finish(
@@ -2502,7 +2496,7 @@ impl BodyPass<'_> {
         t_out: &mut Vec3,
         v: &mut Vec3,
         w: &mut Vec3,
-    ) -> (usize, f64) {
+    ) -> Closed {
         let (mut f, mut t) = (cf, ct);
         let (alpha, gravity) = (self.alpha, self.gravity);
         let k = &self.hot[b];
@@ -2517,14 +2511,14 @@ impl BodyPass<'_> {
             *f_out = f;
             *t_out = t;
             if !(f.is_finite() && t.is_finite()) {
-                return (b, 0.0);
+                return Closed::bad(b);
             }
             return match self.kick {
                 Some(h) => {
                     k.kick(f, t, h, v, w);
-                    (usize::MAX, v.norm_squared())
+                    Closed::speed(v.norm_squared())
                 }
-                None => (usize::MAX, 0.0),
+                None => Closed::NONE,
             };
         }
         let p = &self.props[b];
@@ -2543,7 +2537,7 @@ impl BodyPass<'_> {
         *f_out = f;
         *t_out = t;
         if !(f.is_finite() && t.is_finite()) {
-            return (b, 0.0);
+            return Closed::bad(b);
         }
         match self.kick {
             Some(h) => {
@@ -2552,9 +2546,9 @@ impl BodyPass<'_> {
                 let (mut v2, mut w2) = (*v, *w);
                 half_kick(p, &self.rotation[b], f, t, h, &mut v2, &mut w2);
                 (*v, *w) = (v2, w2);
-                (usize::MAX, v.norm_squared())
+                Closed::speed(v.norm_squared())
             }
-            None => (usize::MAX, 0.0),
+            None => Closed::NONE,
         }
     }
 }
@@ -2647,7 +2641,7 @@ fn ranged_pass(
     cross_out: &mut [PairOut],
     l: Lists,
     sums: Sums,
-) -> ((usize, f64, f64), Vec<f64>) {
+) -> (Closed, Vec<f64>) {
     let cross = &split.cross;
     let record = l.record;
     if !cross.is_empty() {
@@ -2759,9 +2753,7 @@ fn ranged_pass(
             },
         )
         .collect::<Vec<_>>();
-    let done = ranges.iter().fold((usize::MAX, 0.0, 0.0), |a, (b, _)| {
-        (a.0.min(b.0), nan_max(a.1, b.1), nan_max(a.2, b.2))
-    });
+    let done = ranges.iter().fold(Closed::NONE, |a, (b, _)| a.join(*b));
     (done, ranges.into_iter().map(|(_, t)| t).collect())
 }
 
@@ -2800,7 +2792,7 @@ fn close_range(
     mut l: Lists,
     sums: Sums,
     crossing: Crossing,
-) -> (usize, f64, f64) {
+) -> Closed {
     let Sums {
         contact_force: cf,
         contact_torque: ct,
@@ -2831,7 +2823,7 @@ fn close_range(
     };
     let mut next = next_at(out);
     let (mut k, mut kw) = (0, 0);
-    let mut done = (usize::MAX, 0.0, 0.0);
+    let mut done = Closed::NONE;
     let n = force.len();
     for b0 in (0..n).step_by(CLOSE_BLOCK) {
         let b1 = (b0 + CLOSE_BLOCK).min(n);
@@ -2868,7 +2860,9 @@ fn close_range(
                 &mut v,
                 &mut w,
             );
-            done = (done.0.min(r.0), nan_max(done.1, r.1), done.2);
+            // (finish reports no displacement: `moved2` is the drift's below)
+            done.bad = done.bad.min(r.bad);
+            done.speed2 = nan_max(done.speed2, r.speed2);
             if let (Some(d), Some(h)) = (pass.drift, pass.kick) {
                 // the next step's `half_kick` and `drift` of a free sphere, as the kick–drift
                 // pass does them: every pair reading this body is done
@@ -2876,7 +2870,7 @@ fn close_range(
                 k.kick(force[lb], torque[lb], h, &mut v, &mut w);
                 let x = ctx.position[b] + v * d.dt;
                 position_ahead[lb] = x;
-                done.2 = nan_max(done.2, (x - d.verlet_position[b]).norm_squared());
+                done.moved2 = nan_max(done.moved2, (x - d.verlet_position[b]).norm_squared());
             }
             velocity[lb] = v;
             angular_velocity[lb] = w;
@@ -2932,9 +2926,56 @@ fn own_walls(
     }
 }
 
-/// The result of a force pass: the largest squared speed, or the error of the first body
-/// (lowest id) whose total force or torque is not finite.
-fn finish_check((bad, vmax2): (usize, f64), state: &State) -> Result<f64, DemError> {
+/// What the closing of bodies found: the first of them in memory order whose total force or
+/// torque is not finite (`usize::MAX`: none), the largest squared speed after the closing kick
+/// (m²/s²), and, with the kick and drift done ahead, the largest squared displacement since
+/// the list build (m²). Maxima propagate NaN.
+#[derive(Clone, Copy)]
+struct Closed {
+    bad: usize,
+    speed2: f64,
+    moved2: f64,
+}
+
+impl Closed {
+    /// Nothing closed yet.
+    const NONE: Closed = Closed {
+        bad: usize::MAX,
+        speed2: 0.0,
+        moved2: 0.0,
+    };
+
+    /// Body `b` (a slot) has a non-finite total.
+    fn bad(b: usize) -> Closed {
+        Closed {
+            bad: b,
+            ..Closed::NONE
+        }
+    }
+
+    /// A body closed at squared speed `speed2`.
+    fn speed(speed2: f64) -> Closed {
+        Closed {
+            speed2,
+            ..Closed::NONE
+        }
+    }
+
+    /// Both together.
+    #[inline]
+    fn join(self, o: Closed) -> Closed {
+        Closed {
+            bad: self.bad.min(o.bad),
+            speed2: nan_max(self.speed2, o.speed2),
+            moved2: nan_max(self.moved2, o.moved2),
+        }
+    }
+}
+
+/// The result of a force pass: the largest squared speed, or the error of the first body in
+/// memory order whose total force or torque is not finite, named by its id.
+fn finish_check(done: Closed, state: &State) -> Result<f64, DemError> {
+    let Closed { bad, speed2, .. } = done;
     if bad != usize::MAX {
         return Err(DemError::NonFiniteForce {
             body: state.order[bad] as usize,
@@ -2942,7 +2983,7 @@ fn finish_check((bad, vmax2): (usize, f64), state: &State) -> Result<f64, DemErr
             step: state.step,
         });
     }
-    Ok(vmax2)
+    Ok(speed2)
 }
 
 /// Gravity must be finite: a NaN component would stop the first step with a non-finite force
