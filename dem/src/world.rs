@@ -1200,6 +1200,14 @@ impl World {
 
     /// Sets the time step (s); refused when above the stable limit.
     pub fn set_time_step(&mut self, dt: f64) -> Result<(), DemError> {
+        // a zero, negative or NaN step is not "too large": say what it is
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(DemError::InvalidParameter {
+                name: "time_step",
+                value: dt,
+                reason: "must be > 0 and finite (s)",
+            });
+        }
         let old = self.config.time_step;
         self.config.time_step = dt;
         if let Err(e) = self.check_time_step() {

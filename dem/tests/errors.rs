@@ -238,6 +238,59 @@ fn an_unstable_run_of_spheres_stops_as_single_steps_do() {
     assert!(e.to_string().contains("gravity"), "{e}");
 }
 
+/// A zero, negative or NaN time step is refused by name, by `World::new` and by
+/// `set_time_step`, and changes nothing; `run(0)` leaves the state as it was.
+#[test]
+fn zero_negative_and_nan_time_steps_are_refused_by_name() {
+    for dt in [0.0, -1e-5, f64::NAN, f64::INFINITY] {
+        let cfg = SimConfig {
+            time_step: dt,
+            ..SimConfig::default()
+        };
+        let Err(e) = World::new(cfg, ContactTable::uniform(1, ContactParams::ballast())) else {
+            panic!("time step {dt} must be refused");
+        };
+        assert!(
+            matches!(
+                e,
+                DemError::InvalidParameter {
+                    name: "time_step",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+    }
+    let mut w = world();
+    let s = w.add_shape(Shape::sphere(0.02));
+    w.add_body(BodySpec::new(s, Vec3::ZERO)).unwrap();
+    w.run(3).unwrap();
+    let before = postcard::to_allocvec(w.state()).unwrap();
+    for dt in [0.0, -1e-5, f64::NAN, f64::INFINITY] {
+        let e = w.set_time_step(dt).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                DemError::InvalidParameter {
+                    name: "time_step",
+                    ..
+                }
+            ),
+            "{dt}: {e}"
+        );
+        assert!(e.to_string().contains("must be > 0"), "{e}");
+    }
+    assert_eq!(w.config().time_step, SimConfig::default().time_step);
+    w.run(0).unwrap();
+    assert_eq!(postcard::to_allocvec(w.state()).unwrap(), before);
+    // still too large is a different error, naming the governing body
+    let e = w.set_time_step(1.0).unwrap_err();
+    assert!(
+        matches!(e, DemError::TimeStepTooLarge { body: 0, .. }),
+        "{e}"
+    );
+}
+
 /// The parallel force passes report a non-finite force as the serial one does, naming the
 /// body: the ranged pass (a lattice numbered row by row, few pairs crossing the ranges) and the
 /// buffered one (the same lattice numbered at random).
