@@ -11,6 +11,8 @@
 //!   resumable), see [`default_box`]; `--install` copies it to `units/dem/resources/default.bin`.
 //! - `cargo xtask medium-assembly`: builds and conditions the ≥ 10,000-particle seed-geometry
 //!   ballast assembly (hours; resumable), see [`medium`].
+//! - `cargo xtask size-study`: the particle-size study on slices of the seed box at size factors
+//!   1.0, 1.3 and 1.6 (hours; resumable), see [`size_study`].
 //! - `cargo xtask descriptions`: regenerates `model-descriptions/<id>/modelDescription.xml` from each
 //!   unit's variable table (through the unit's own `model_description` test with `FMI_BLESS=1`).
 
@@ -23,6 +25,7 @@ use std::process::Command;
 mod chain;
 mod default_box;
 mod medium;
+mod size_study;
 
 #[derive(Parser)]
 #[command(about = "Build tasks of the track co-simulation workspace")]
@@ -74,6 +77,21 @@ enum Task {
     /// passages (checkpointed; a rerun continues) and the report in
     /// docs/paper/medium-kn20-passage. About 30 h on one DEM thread.
     PaperMedium,
+    /// The particle-size study: a slice of the seed box at each size factor, on the subgrade,
+    /// conditioned, calibrated to 120 MN/m per seat and measured under the ACELA pulse (hours;
+    /// rerun to continue). Writes <out-dir>/size-study.csv.
+    SizeStudy {
+        /// Size factors, each a chain in <out-dir>/f<factor>; run several commands with disjoint
+        /// factors side by side, one thread each (RAYON_NUM_THREADS=1), to use more cores.
+        #[arg(long, value_delimiter = ',', default_value = "1.6,1.3,1.0")]
+        factors: Vec<String>,
+        /// Folder of the chains and the summary.
+        #[arg(long, default_value = "target/ballast/size-study")]
+        out_dir: PathBuf,
+        /// Copy the summary to units/dem/results/size-study.csv.
+        #[arg(long)]
+        install: bool,
+    },
 }
 
 /// A workspace package that is an FMU.
@@ -450,6 +468,26 @@ fn main() -> Result<()> {
                 test.arg("--").args(&cargo_test_args);
             }
             run(&mut test)
+        }
+        Task::SizeStudy {
+            factors,
+            out_dir,
+            install,
+        } => {
+            build_ballast(&ws, &[])?;
+            let csv = size_study::run(
+                &ws.target.join("release").join("ballast"),
+                &ws.root.join(out_dir),
+                &factors,
+            )?;
+            print!("{}", std::fs::read_to_string(&csv)?);
+            if install {
+                let to = ws.root.join("units/dem/results/size-study.csv");
+                std::fs::copy(&csv, &to)
+                    .with_context(|| format!("copying {} to {}", csv.display(), to.display()))?;
+                println!("installed {} as {}", csv.display(), to.display());
+            }
+            Ok(())
         }
         Task::DefaultAssembly { out_dir, install } => {
             build_ballast(&ws, &[])?;

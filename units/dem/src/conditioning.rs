@@ -172,6 +172,18 @@ pub fn load_cycle(
     pulse: &LoadPulse,
     spec: &CycleSpec,
 ) -> Result<Cycle, AssemblyError> {
+    load_cycle_observed(sim, pulse, spec, |_, _, _| Ok(()))
+}
+
+/// [`load_cycle`] that hands the simulation, the time since the cycle's start (s) and the
+/// rail-seat force at that time (N per seat, up positive) to `observe` after every step of the
+/// pulse and the free gap (not of the rest); observing reads, so the cycle is the same.
+pub fn load_cycle_observed(
+    sim: &mut Sim,
+    pulse: &LoadPulse,
+    spec: &CycleSpec,
+    mut observe: impl FnMut(&mut Sim, f64, f64) -> Result<(), AssemblyError>,
+) -> Result<Cycle, AssemblyError> {
     let t0 = Instant::now();
     let z0 = sim.seat_level();
     // the base plate's level (0 on a rigid base): the ballast's compression is the seat's
@@ -193,11 +205,13 @@ pub fn load_cycle(
         sim.advance(h, f0, (f1 - f0) / h)?;
         fmax = fmax.max(f0.abs()).max(f1.abs());
         track(sim);
+        observe(sim, t + h, f1)?;
     }
     let m = (spec.gap / h).ceil() as usize;
-    for _ in 0..m {
+    for k in 0..m {
         sim.advance(h, 0.0, 0.0)?;
         track(sim);
+        observe(sim, (n + k + 1) as f64 * h, 0.0)?;
     }
     let (at_rest, _, _) = sim.settle_to_rest(spec.min_rest, spec.max_rest, spec.local_damping)?;
     sim.rebase();

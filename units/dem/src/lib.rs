@@ -7,7 +7,7 @@
 //! angularity index), [`assembly`] (box, preparation, subgrade option, checks, file), [`sim`]
 //! (loads in, crosstie motion out, rollback), [`probes`] (particle accelerations, contact fabric,
 //! VTK), [`conditioning`] (load cycles before use), [`calibration`] (support stiffness vs contact
-//! stiffness). FMI glue: [`fmi`](mod@fmi).
+//! stiffness), [`response`] (a box's response to the pulse). FMI glue: [`fmi`](mod@fmi).
 //! The DEM engine itself is the `dem-engine` crate.
 
 pub mod assembly;
@@ -16,6 +16,7 @@ pub mod conditioning;
 pub mod fmi;
 pub mod gradation;
 pub mod probes;
+pub mod response;
 pub mod shapes;
 pub mod sim;
 

@@ -65,6 +65,21 @@ impl Geometry {
         }
     }
 
+    /// A 1.0 m slice of the seed box across one rail seat, for the size study: the seed's depths,
+    /// crib level and width along the track, cut by rigid walls 0.1 m beyond the ends of a 0.8 m
+    /// tie stub of proportional mass; the crib level runs to the walls (no shoulder).
+    pub fn slice() -> Self {
+        let seed = Geometry::seed();
+        Geometry {
+            box_length: 1.0,
+            shoulder_slope: 1e-3,
+            tie_length: 0.8,
+            tie_mass: seed.tie_mass * 0.8 / seed.tie_length,
+            rail_seat: 0.2,
+            ..seed
+        }
+    }
+
     /// Share of a full crosstie's rail-seat force this box carries: its tie's footprint over the
     /// seed tie's (2.6 × 0.29 m), 1 for the seed geometry. A stub box loaded with this share
     /// sees a full tie's bearing pressure; the DEM unit scales its seat input by it and its

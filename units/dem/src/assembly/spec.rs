@@ -185,6 +185,21 @@ impl PrepSpec {
             ..PrepSpec::seed_model(seed)
         }
     }
+
+    /// The size study's slice of the seed box ([`Geometry::slice`]): crushed stones at true
+    /// AREMA No. 24 sizes, poured and compacted without friction as the shipped box, seated
+    /// under the seed's load times the slice's load share.
+    pub fn slice(seed: u64) -> Self {
+        let geometry = Geometry::slice();
+        PrepSpec {
+            geometry,
+            stones: StoneLibrary::Crushed,
+            deposition_friction: 0.0,
+            seating_load: 40_000.0 * geometry.load_share(),
+            max_settle_time: 0.5,
+            ..PrepSpec::seed_model(seed)
+        }
+    }
 }
 
 /// Particle count the preparation of `spec` will generate (before trimming), from the bulk volume,

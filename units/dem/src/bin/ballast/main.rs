@@ -19,6 +19,7 @@ mod check;
 mod condition;
 mod edit;
 mod prepare;
+mod response;
 mod stones;
 
 use anyhow::{bail, Result};
@@ -47,6 +48,9 @@ enum Command {
     Condition(condition::Args),
     /// Half-sine loading for several k_n; fits support stiffness vs k_n; picks k_n for a target.
     Calibrate(calibrate::Args),
+    /// One box's response to the ACELA pulse at a k_n (given or from a calibration): support
+    /// stiffness, tie acceleration, contact-force distribution under the tie; JSON.
+    Response(response::Args),
     /// Replaces the rigid base by a base plate on a subgrade spring–dashpot and settles.
     Subgrade(edit::SubgradeArgs),
     /// Whether two assembly files hold the same assembly bit for bit (wall-clock times aside),
@@ -73,6 +77,7 @@ fn main() -> Result<()> {
         Command::Check(a) => check::run(a),
         Command::Condition(a) => condition::run(a),
         Command::Calibrate(a) => calibrate::run(a),
+        Command::Response(a) => response::run(a),
         Command::Subgrade(a) => edit::subgrade(a),
         Command::Same(a) => edit::same(a),
         Command::CalibrationPlot(a) => calibrate::plot(a),

@@ -15,6 +15,9 @@ pub enum Preset {
     Seed,
     /// A 1.2 m × 0.3 m box with a 0.5 m tie stub and sizes × 1.6 (a few hundred particles).
     Small,
+    /// A 1.0 m × 0.6 m slice of the seed box (seed depths, 0.8 m tie stub), crushed stones at
+    /// true sizes poured without friction: the size study's box.
+    Slice,
 }
 
 /// Stone libraries (`PrepSpec::stones`).
@@ -69,6 +72,7 @@ fn spec(args: &Args) -> Result<PrepSpec> {
     let mut spec = match args.preset {
         Preset::Seed => PrepSpec::seed_model(args.seed),
         Preset::Small => PrepSpec::small(args.seed),
+        Preset::Slice => PrepSpec::slice(args.seed),
     };
     if let Some(s) = args.size_scale {
         if !(s > 0.0 && s.is_finite()) {
