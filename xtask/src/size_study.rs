@@ -11,11 +11,11 @@ use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 
 /// Conditioning cycles of every factor (the same for all: equal treatment).
-pub const CYCLES: &str = "20";
+pub const CYCLES: &str = "10";
 /// Contact stiffness of the conditioning (N/m), the shipped box's.
 pub const CONDITIONING_KN: &str = "1e7";
 /// Contact stiffnesses of the calibration (N/m).
-pub const CALIBRATION_KN: &str = "5e6,1e7,2e7";
+pub const CALIBRATION_KN: &str = "1e7,2e7";
 
 fn chain(dir: &Path, factor: &str) -> Vec<Step> {
     let file = |name: &str| dir.join(name);
