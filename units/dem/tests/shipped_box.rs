@@ -228,3 +228,54 @@ fn a_load_share_of_zero_or_nan_is_refused() {
         assert!(e.contains("load_share") && e.contains("> 0"), "{e}");
     }
 }
+
+/// `response` measures the pulse the calibration measures (same bits), and at the peak load the
+/// stones under the crosstie carry both seat forces and its weight.
+#[test]
+fn the_pulse_response_is_the_calibration_pulse_and_the_tie_is_in_equilibrium_at_its_peak() {
+    use dem::calibration::{run_pulses, RunSpec};
+    let a = shipped();
+    let share = a.spec.geometry.load_share();
+    let pulse = LoadPulse::acela(&a.spec.geometry);
+    let spec = RunSpec {
+        pulses: 1,
+        ..RunSpec::default()
+    };
+    let k = a.spec.contact.normal_stiffness;
+    let r = dem::response::respond(&a, k, &pulse, &spec).unwrap();
+    let mut s = Sim::new(
+        a.clone(),
+        SimOptions {
+            normal_stiffness: Some(k),
+            ..SimOptions::default()
+        },
+    )
+    .unwrap();
+    let (_, cycles) = run_pulses(&mut s, &pulse, &spec).unwrap();
+    assert_eq!(r.stiffness, cycles[0].ballast_stiffness() / share);
+    assert_eq!(r.permanent, cycles[0].permanent);
+    // the peak falls on a step: Σ F_n on the tie = 2 F_peak + m g, up to the tie's inertia and
+    // the tilt of its contact normals; measured 7,682 N against 7,671 N (+0.15 %)
+    let m = a.spec.geometry.tie_mass;
+    let carried = r.on_tie.mean * r.on_tie.contacts as f64;
+    let expected = 2.0 * pulse.amplitude + m * 9.81;
+    println!(
+        "on the tie: {} contacts, Σ F_n {carried:.1} N vs 2 F + m g {expected:.1} N; under it: {} contacts, mean {:.2} N, CoV {:.3}; tie acceleration up {:.2} / down {:.2} m/s² ({:.2} / {:.2} low-passed)",
+        r.on_tie.contacts,
+        r.under_tie.contacts,
+        r.under_tie.mean,
+        r.under_tie.cov,
+        r.acceleration_up,
+        r.acceleration_down,
+        r.acceleration_up_low_pass,
+        r.acceleration_down_low_pass
+    );
+    assert!(
+        (carried / expected - 1.0).abs() < 0.005,
+        "Σ F_n {carried} N vs {expected} N"
+    );
+    // the low-pass takes out the rattling, not the load: its peaks are below the raw ones
+    assert!(r.acceleration_up_low_pass < r.acceleration_up);
+    assert!(r.acceleration_down_low_pass < r.acceleration_down);
+    assert!(r.under_tie.contacts > 100, "{}", r.under_tie.contacts);
+}
