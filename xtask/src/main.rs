@@ -3,7 +3,8 @@
 //! - `cargo xtask fmu`: builds the release `cdylib` of every unit (packages with
 //!   `[package.metadata.fmu] model-identifier`) and writes `target/fmu/<modelIdentifier>.fmu`.
 //! - `cargo xtask demo`: the end-to-end demo on built-in defaults: packages the FMUs, runs
-//!   `scenes/quick.toml` through the master and writes its report to `out/quick-report/`.
+//!   `scenes/quick.toml` (mass blocks) and `scenes/quick-dem.toml` (the DEM box) through the
+//!   master and writes their report to `out/quick-report/`.
 //! - `cargo xtask test`: the lint gate (`cargo fmt --check`, clippy with `-D warnings`), makes
 //!   sure `python3` has fmpy and libcosimpy (else a virtual environment under target/py-venv),
 //!   packages every FMU, then runs the whole test suite in release.
@@ -430,7 +431,10 @@ fn main() -> Result<()> {
                     .env("TRACK_COSIM_FMU_DIR", &fmu_dir);
                 c
             };
+            // the mass-block passage (seconds), then the main job: the DEM box coupled under
+            // crosstie 15 while the leading power car passes (about 2 min on 2 cores)
             run(&mut master(&["run", "scenes/quick.toml", "--quiet"]))?;
+            run(&mut master(&["run", "scenes/quick-dem.toml", "--quiet"]))?;
             run(&mut master(&[
                 "report",
                 "scenes/reports/quick.toml",

@@ -1,9 +1,9 @@
 //! `cargo xtask size-study`: the particle-size study (docs/dem-unit.md, "Size study"). For each
 //! size factor, a slice of the seed box (`ballast prepare --preset slice`: seed depths and
 //! width along the track, 0.8 m tie stub, crushed stones poured without friction) is put on the
-//! neighbours' subgrade, conditioned by [`CYCLES`] cycles at [`CONDITIONING_KN`], calibrated at
-//! [`CALIBRATION_KN`] and measured under the ACELA pulse at the k_n that gives 120 MN/m per
-//! crosstie seat. Each factor is a resumable chain in its own folder; the summary is one CSV row
+//! neighbours' subgrade, conditioned by [`CYCLES`] cycles at [`CONDITIONING_KN`] and measured
+//! under the ACELA pulse at that k_n and at the k_n the power law K ∝ k_n^[`EXPONENT`] gives for
+//! 120 MN/m per crosstie seat (the second response says how close it came). Each factor is a resumable chain in its own folder; the summary is one CSV row
 //! per factor with its difference from factor 1.0.
 
 use crate::chain::{self, path, Step};
@@ -14,16 +14,17 @@ use std::path::{Path, PathBuf};
 pub const CYCLES: &str = "10";
 /// Contact stiffness of the conditioning (N/m), the shipped box's.
 pub const CONDITIONING_KN: &str = "1e7";
-/// Contact stiffnesses of the calibration (N/m).
-pub const CALIBRATION_KN: &str = "1e7,2e7";
+/// Exponent of K ∝ k_n^e that takes each box from its stiffness at [`CONDITIONING_KN`] to the
+/// k_n for 120 MN/m per seat: the shipped box's calibration (docs/dem-unit.md, "Calibration").
+pub const EXPONENT: &str = "0.822";
 
 fn chain(dir: &Path, factor: &str) -> Vec<Step> {
     let file = |name: &str| dir.join(name);
-    let (prepared, plate, conditioned, calibration, response) = (
+    let (prepared, plate, conditioned, at_common, response) = (
         file("prepared.bin"),
         file("subgrade.bin"),
         file("conditioned.bin"),
-        file("calibration"),
+        file("response-1e7.json"),
         file("response.json"),
     );
     let args = |a: &[&str]| a.iter().map(|s| s.to_string()).collect::<Vec<_>>();
@@ -68,28 +69,29 @@ fn chain(dir: &Path, factor: &str) -> Vec<Step> {
             ]),
         },
         Step {
-            what: "calibration (support stiffness per crosstie seat against k_n)",
-            output: calibration.join("calibration.csv"),
+            what: "response to the ACELA pulse at the conditioning k_n",
+            output: at_common.clone(),
             record: None,
             args: args(&[
-                "calibrate",
-                "--assembly",
+                "response",
                 &path(&conditioned),
                 "--kn",
-                CALIBRATION_KN,
-                "--out-dir",
-                &path(&calibration),
+                CONDITIONING_KN,
+                "--out",
+                &path(&at_common),
             ]),
         },
         Step {
-            what: "response to the ACELA pulse at the calibrated k_n",
+            what: "response at the k_n for 120 MN/m per seat (power law from the step before)",
             output: response.clone(),
             record: None,
             args: args(&[
                 "response",
                 &path(&conditioned),
-                "--calibration",
-                &path(&calibration.join("calibration.csv")),
+                "--from-response",
+                &path(&at_common),
+                "--exponent",
+                EXPONENT,
                 "--out",
                 &path(&response),
             ]),
@@ -118,7 +120,7 @@ pub fn run(built: &Path, dir: &Path, factors: &[String]) -> Result<PathBuf> {
 
 /// Columns of the summary.
 const HEADER: &str = "size_factor,particles,porosity_under_tie,conditioning_last10_ratio,\
-k_n_N_per_m,stiffness_N_per_m,stiffness_total_N_per_m,stiffness_at_1e7_N_per_m,\
+at,k_n_N_per_m,stiffness_N_per_m,stiffness_total_N_per_m,\
 tie_acc_up_m_s2,tie_acc_down_m_s2,tie_acc_rms_m_s2,tie_acc_up_200hz_m_s2,tie_acc_down_200hz_m_s2,under_tie_contacts,under_tie_mean_N,\
 under_tie_cov,under_tie_p95_over_mean,under_tie_max_over_mean,under_tie_strong_share,\
 tie_contacts,tie_contact_mean_N,time_step_s,wall_s";
@@ -141,63 +143,57 @@ fn last10_ratio(text: &str) -> Result<f64> {
     Ok(mean(3).abs() / mean(4))
 }
 
-/// The calibration point's ballast stiffness at k_n = 1e7 N/m, if the calibration has one.
-fn stiffness_at_1e7(text: &str) -> Option<f64> {
-    text.lines().skip(1).find_map(|l| {
-        let c: Vec<&str> = l.split(',').collect();
-        let k = c.first()?.parse::<f64>().ok()?;
-        ((k - 1e7).abs() < 1.0).then(|| c.get(4)?.parse().ok())?
-    })
-}
-
 /// One CSV row per finished factor (in size order) under `dir`.
 fn summary(dir: &Path) -> Result<String> {
     let mut rows = Vec::new();
     for entry in std::fs::read_dir(dir).with_context(|| format!("reading {}", dir.display()))? {
         let d = entry?.path();
-        let json = d.join("response.json");
-        if !json.exists() {
-            continue;
-        }
         let read = |p: PathBuf| {
             std::fs::read_to_string(&p).with_context(|| format!("reading {}", p.display()))
         };
-        let doc: serde_json::Value = serde_json::from_str(&read(json)?)?;
-        let ratio = last10_ratio(&read(d.join("conditioning.csv"))?)?;
-        let k7 = stiffness_at_1e7(&read(d.join("calibration/calibration.csv"))?);
-        let r = &doc["response"];
-        let num = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
-        let (u, t) = (&r["under_tie"], &r["on_tie"]);
-        let f = num(&doc["size_scale"]);
-        rows.push((
-            f,
-            format!(
-                "{f},{},{:.4},{ratio:.4},{:.4e},{:.4e},{:.4e},{},{:.4},{:.4},{:.4},{:.4},{:.4},{},{:.2},{:.4},{:.4},{:.4},{:.4},{},{:.2},{:.4e},{:.1}",
-                doc["particles"],
-                num(&doc["checks"]["porosity"]),
-                num(&r["k_n"]),
-                num(&r["stiffness"]),
-                num(&r["stiffness_total"]),
-                k7.map_or("".into(), |k| format!("{k:.4e}")),
-                num(&r["acceleration_up"]),
-                num(&r["acceleration_down"]),
-                num(&r["acceleration_rms"]),
-                num(&r["acceleration_up_low_pass"]),
-                num(&r["acceleration_down_low_pass"]),
-                u["contacts"],
-                num(&u["mean"]),
-                num(&u["cov"]),
-                num(&u["p95"]),
-                num(&u["max"]),
-                num(&u["strong"]),
-                t["contacts"],
-                num(&t["mean"]),
-                num(&r["time_step"]),
-                num(&r["wall_time"]),
-            ),
-        ));
+        for (at, name) in [
+            ("1e7", "response-1e7.json"),
+            ("calibrated", "response.json"),
+        ] {
+            let json = d.join(name);
+            if !json.exists() {
+                continue;
+            }
+            let doc: serde_json::Value = serde_json::from_str(&read(json)?)?;
+            let ratio = last10_ratio(&read(d.join("conditioning.csv"))?)?;
+            let r = &doc["response"];
+            let num = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
+            let (u, t) = (&r["under_tie"], &r["on_tie"]);
+            let f = num(&doc["size_scale"]);
+            rows.push((
+                (f, at),
+                format!(
+                    "{f},{},{:.4},{ratio:.4},{at},{:.4e},{:.4e},{:.4e},{:.4},{:.4},{:.4},{:.4},{:.4},{},{:.2},{:.4},{:.4},{:.4},{:.4},{},{:.2},{:.4e},{:.1}",
+                    doc["particles"],
+                    num(&doc["checks"]["porosity"]),
+                    num(&r["k_n"]),
+                    num(&r["stiffness"]),
+                    num(&r["stiffness_total"]),
+                    num(&r["acceleration_up"]),
+                    num(&r["acceleration_down"]),
+                    num(&r["acceleration_rms"]),
+                    num(&r["acceleration_up_low_pass"]),
+                    num(&r["acceleration_down_low_pass"]),
+                    u["contacts"],
+                    num(&u["mean"]),
+                    num(&u["cov"]),
+                    num(&u["p95"]),
+                    num(&u["max"]),
+                    num(&u["strong"]),
+                    t["contacts"],
+                    num(&t["mean"]),
+                    num(&r["time_step"]),
+                    num(&r["wall_time"]),
+                ),
+            ));
+        }
     }
-    rows.sort_by(|a, b| a.0.total_cmp(&b.0));
+    rows.sort_by(|a, b| a.0 .0.total_cmp(&b.0 .0).then(a.0 .1.cmp(b.0 .1)));
     let mut out = String::from(HEADER);
     out.push('\n');
     for (_, r) in rows {
@@ -230,7 +226,5 @@ mod tests {
             text.push_str(&format!("{k},1,1,{p},5e-4\n"));
         }
         assert!((last10_ratio(&text).unwrap() - 0.02).abs() < 1e-12);
-        let cal = "k,ks,f,u,K\n5e6,1,1,1,6e7\n1e7,1,1,1,1.25e8\n";
-        assert_eq!(stiffness_at_1e7(cal), Some(1.25e8));
     }
 }
