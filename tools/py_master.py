@@ -6,7 +6,7 @@ IQN-ILS acceleration, with zero- or first-order input hold (setRealInputDerivati
 direct-feedthrough units evaluated as soon as all their inputs are known at the step's end
 (docs/master.md, "The algorithm").
 
-Supported scene subset: [experiment], [[unit]] (fmu, parameters of type Real, feedthrough),
+Supported scene subset: [experiment], [[unit]] (fmu, parameters of type Real, Integer, Boolean or String, feedthrough),
 [[connection]] (Real), [coupling] scheme = "jacobi" | "gauss-seidel", order, iterative, hold,
 predictor = "previous", min_iterations, max_iterations, acceleration = { method = "constant",
 omega } | { method = "aitken", initial_omega } | { method = "iqn-ils", initial_omega, reuse,
@@ -46,7 +46,15 @@ class Unit:
         for key, value in parameters.items():
             if key not in self.vars:
                 fail(f"unit '{name}' has no variable '{key}'")
-            self.slave.setReal([self.vars[key].valueReference], [float(value)])
+            v = self.vars[key]
+            if v.type == "Integer" or v.type == "Enumeration":
+                self.slave.setInteger([v.valueReference], [int(value)])
+            elif v.type == "Boolean":
+                self.slave.setBoolean([v.valueReference], [bool(value)])
+            elif v.type == "String":
+                self.slave.setString([v.valueReference], [str(value)])
+            else:
+                self.slave.setReal([v.valueReference], [float(value)])
         has_inputs = any(v.causality == "input" for v in self.md.modelVariables)
         outs = self.md.outputs
         self.feedthrough = has_inputs and len(outs) > 0 and all(

@@ -52,8 +52,11 @@ fn crosscheck(name: &str, text: &str) -> (f64, Vec<Vec<f64>>, String) {
     let (py_headers, py_rows) = master::output::read_csv(&py_csv).unwrap();
     assert_eq!(headers, py_headers, "{name}");
     assert_eq!(rows.len(), py_rows.len(), "{name}");
+    // NaN for a column the scene does not record
     let max_diff = |n: &str| {
-        let c = headers.iter().position(|h| h == n).unwrap();
+        let Some(c) = headers.iter().position(|h| h == n) else {
+            return f64::NAN;
+        };
         rows.iter()
             .zip(&py_rows)
             .map(|(a, b)| (a[c] - b[c]).abs())
@@ -192,4 +195,53 @@ fn rust_and_fmpy_iqn_ils_agree_bit_for_bit() {
         .replace("absolute = 100.0", "absolute = 1e-9"),
     );
     assert!(gs_mean > 1.0, "{gs_mean}");
+}
+
+/// The demo's coupled train–track–DEM scene (`scenes/quick-dem.toml`: track, pad and the shipped
+/// DEM box under crosstie 15, Jacobi with IQN-ILS to 1 N) for its first 30 macro steps: the fmpy
+/// master gives the Rust master's values bit for bit, and both give the stored result of the same
+/// window (`tests/data/quick-dem-30-steps.csv`, a regression pin: an intended change of the DEM
+/// engine's or a unit's bits rewrites it with `FMI_BLESS=1`).
+#[test]
+fn the_demo_dem_window_agrees_with_fmpy_and_its_stored_result_bit_for_bit() {
+    require_fmpy();
+    let path = common::workspace().join("scenes/quick-dem.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let cut = text
+        .replace("stop = 0.6 ", "stop = 0.003 ")
+        .replace(
+            "parameters = { fabric_times = \"0, 0.186102\", output_dir = \"{out_dir}/dem\" }",
+            "",
+        )
+        .replace("dir = \"../out/quick-dem\"", "dir = \"out\"")
+        .replace("every = 10", "every = 1")
+        .replace("{fmu_dir}", &common::fmu_dir().display().to_string());
+    assert!(
+        cut.contains("stop = 0.003 ") && !cut.contains("fabric_times") && cut.contains("dem.fmu"),
+        "scenes/quick-dem.toml no longer has the lines this test cuts"
+    );
+    common::track();
+    common::dem();
+    let (mean, rows, _) = crosscheck("fmpy-quick-dem-30-steps", &cut);
+    assert_eq!(rows.len(), 31);
+    // measured: 1.833 iterations per step (55 DEM steps with rollback in 30 macro steps)
+    assert!((mean - 55.0 / 30.0).abs() < 1e-12, "{mean}");
+    let stored = common::workspace().join("master/tests/data/quick-dem-30-steps.csv");
+    let run_csv = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("runs/fmpy-quick-dem-30-steps/out/results.csv");
+    if std::env::var_os("FMI_BLESS").is_some() {
+        std::fs::copy(&run_csv, &stored).unwrap();
+    }
+    let (_, pinned) = master::output::read_csv(&stored).unwrap();
+    let bits = |r: &[Vec<f64>]| {
+        r.iter()
+            .flat_map(|row| row.iter().map(|x| x.to_bits()))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(
+        bits(&rows),
+        bits(&pinned),
+        "the window differs from {}",
+        stored.display()
+    );
 }
