@@ -2,8 +2,9 @@
 //! size factor, a slice of the seed box (`ballast prepare --preset slice`: seed depths and
 //! width along the track, 0.8 m tie stub, crushed stones poured without friction) is put on the
 //! neighbours' subgrade, conditioned by [`CYCLES`] cycles at [`CONDITIONING_KN`] and measured
-//! under the ACELA pulse at that k_n and at the k_n the power law K ∝ k_n^[`EXPONENT`] gives for
-//! 120 MN/m per crosstie seat (the second response says how close it came). Each factor is a resumable chain in its own folder; the summary is one CSV row
+//! under the ACELA pulse at that k_n, at the k_n the power law K ∝ k_n^[`EXPONENT`] gives for
+//! 120 MN/m per crosstie seat, and, unless that one is within 5 %, at the k_n of the power law
+//! through the two (the last response says how close it came). Each factor is a resumable chain in its own folder; the summary is one CSV row
 //! per factor with its difference from factor 1.0.
 
 use crate::chain::{self, path, Step};
@@ -20,11 +21,12 @@ pub const EXPONENT: &str = "0.822";
 
 fn chain(dir: &Path, factor: &str) -> Vec<Step> {
     let file = |name: &str| dir.join(name);
-    let (prepared, plate, conditioned, at_common, response) = (
+    let (prepared, plate, conditioned, at_common, power, response) = (
         file("prepared.bin"),
         file("subgrade.bin"),
         file("conditioned.bin"),
         file("response-1e7.json"),
+        file("response-power.json"),
         file("response.json"),
     );
     let args = |a: &[&str]| a.iter().map(|s| s.to_string()).collect::<Vec<_>>();
@@ -83,7 +85,7 @@ fn chain(dir: &Path, factor: &str) -> Vec<Step> {
         },
         Step {
             what: "response at the k_n for 120 MN/m per seat (power law from the step before)",
-            output: response.clone(),
+            output: power.clone(),
             record: None,
             args: args(&[
                 "response",
@@ -92,6 +94,22 @@ fn chain(dir: &Path, factor: &str) -> Vec<Step> {
                 &path(&at_common),
                 "--exponent",
                 EXPONENT,
+                "--out",
+                &path(&power),
+            ]),
+        },
+        Step {
+            what: "response at the k_n of the power law through both responses (unless within 5 %)",
+            output: response.clone(),
+            record: None,
+            args: args(&[
+                "response",
+                &path(&conditioned),
+                "--from-response",
+                &path(&at_common),
+                &path(&power),
+                "--accept-within",
+                "0.05",
                 "--out",
                 &path(&response),
             ]),

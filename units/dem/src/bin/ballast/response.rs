@@ -1,11 +1,11 @@
-//! `ballast response`: one box's response to the ACELA pulse at a contact stiffness given or
-//! taken from a calibration (support stiffness, tie acceleration, contact-force distribution),
-//! as JSON.
+//! `ballast response`: one box's response to the ACELA pulse at a contact stiffness given, taken
+//! from a calibration or extrapolated from earlier responses (support stiffness, tie
+//! acceleration, contact-force distribution), as JSON.
 
 use anyhow::{bail, Context, Result};
 use dem::assembly::Assembly;
 use dem::calibration::{self, LoadPulse, RunSpec};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 #[derive(clap::Args)]
@@ -13,18 +13,23 @@ pub struct Args {
     /// Assembly file.
     assembly: PathBuf,
     /// Normal contact stiffness (N/m; k_s = k_n/2).
-    #[arg(long, conflicts_with = "calibration")]
+    #[arg(long, conflicts_with_all = ["calibration", "from_response"])]
     kn: Option<f64>,
     /// Calibration CSV of this assembly (`calibrate`'s): the k_n it picks for --target.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "from_response")]
     calibration: Option<PathBuf>,
-    /// An earlier `response --out` of this assembly at k_n0 with stiffness K0: k_n = k_n0 ·
-    /// (target / K0)^(1 / --exponent), the power law of a calibration.
-    #[arg(long, conflicts_with_all = ["kn", "calibration"])]
-    from_response: Option<PathBuf>,
-    /// Exponent of K ∝ k_n^e for --from-response (the shipped box's calibration: 0.822).
+    /// Earlier `response --out` files of this assembly (one or two, comma separated): from one
+    /// at k_n0 with stiffness K0, k_n = k_n0 · (target / K0)^(1 / --exponent); from two, the
+    /// exponent of the power law through both, extrapolated from the second.
+    #[arg(long, value_delimiter = ',', num_args = 1..=2)]
+    from_response: Vec<PathBuf>,
+    /// Exponent of K ∝ k_n^e for one --from-response (the shipped box's calibration: 0.822).
     #[arg(long, default_value_t = 0.822)]
     exponent: f64,
+    /// With --from-response: when the last given response is already within this fraction of
+    /// --target, write it unchanged instead of running again.
+    #[arg(long)]
+    accept_within: Option<f64>,
     /// Target ballast support stiffness per crosstie seat for --calibration and
     /// --from-response (N/m).
     #[arg(long, default_value_t = 1.2e8)]
@@ -37,56 +42,89 @@ pub struct Args {
     out: Option<PathBuf>,
 }
 
+/// An earlier response document and its (k_n, stiffness).
+fn earlier(p: &Path) -> Result<(String, f64, f64)> {
+    let text = std::fs::read_to_string(p)
+        .with_context(|| format!("reading the response {}", p.display()))?;
+    let doc: serde_json::Value =
+        serde_json::from_str(&text).with_context(|| format!("parsing {}", p.display()))?;
+    let r = &doc["response"];
+    match (r["k_n"].as_f64(), r["stiffness"].as_f64()) {
+        (Some(k), Some(s)) if k > 0.0 && s > 0.0 => Ok((text, k, s)),
+        _ => bail!(
+            "{}: no positive response.k_n and response.stiffness",
+            p.display()
+        ),
+    }
+}
+
+/// Writes (if asked) and prints a response document.
+fn emit(out: Option<&Path>, text: &str) -> Result<()> {
+    if let Some(out) = out {
+        std::fs::write(out, text).with_context(|| format!("writing {}", out.display()))?;
+    }
+    println!("{text}");
+    Ok(())
+}
+
+/// The k_n of the power law through the earlier responses `from` for `args.target`, or the
+/// last response itself when it is within `args.accept_within` of the target.
+fn extrapolate(args: &Args) -> Result<std::result::Result<f64, String>> {
+    let points = args
+        .from_response
+        .iter()
+        .map(|p| earlier(p))
+        .collect::<Result<Vec<_>>>()?;
+    let (text, k1, s1) = points.last().expect("one or two").clone();
+    if let Some(tol) = args.accept_within {
+        if (s1 / args.target - 1.0).abs() <= tol {
+            eprintln!(
+                "{}: {s1:.4e} N/m at {k1:.4e} N/m is within {tol} of {:.4e} N/m: accepted",
+                args.from_response.last().expect("one or two").display(),
+                args.target
+            );
+            return Ok(Err(text));
+        }
+    }
+    let e = match points.as_slice() {
+        [(_, k0, s0), (_, k1, s1)] => (s1 / s0).ln() / (k1 / k0).ln(),
+        _ => args.exponent,
+    };
+    if !(e > 0.0 && e.is_finite()) {
+        bail!("the exponent of K ∝ k_n^e is {e}: it must be > 0 (two responses at the same k_n, or a box that softens as k_n grows?)");
+    }
+    let k = k1 * (args.target / s1).powf(1.0 / e);
+    eprintln!("k_n {k:.4e} N/m from {s1:.4e} N/m at {k1:.4e} N/m, exponent {e:.4}");
+    Ok(Ok(k))
+}
+
 /// Runs the pulses and prints (and writes) the assembly's checks with the response.
 pub fn run(args: Args) -> Result<()> {
     let a = Arc::new(Assembly::read(&args.assembly)?);
-    let k_n = match (args.kn, &args.calibration) {
-        (Some(k), _) => k,
-        (None, None) if args.from_response.is_some() => {
-            let p = args.from_response.as_ref().expect("checked");
-            let text = std::fs::read_to_string(p)
-                .with_context(|| format!("reading the response {}", p.display()))?;
-            let doc: serde_json::Value =
-                serde_json::from_str(&text).with_context(|| format!("parsing {}", p.display()))?;
-            let (k0, s0) = (
-                doc["response"]["k_n"].as_f64(),
-                doc["response"]["stiffness"].as_f64(),
+    let k_n = if let Some(k) = args.kn {
+        k
+    } else if let Some(csv) = &args.calibration {
+        let text = std::fs::read_to_string(csv)
+            .with_context(|| format!("reading the calibration {}", csv.display()))?;
+        let points = calibration::points_from_csv(&text)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", csv.display()))?;
+        if points.len() < 2 {
+            bail!(
+                "{}: a calibration needs two points to pick k_n, it has {}",
+                csv.display(),
+                points.len()
             );
-            let (Some(k0), Some(s0)) = (k0, s0) else {
-                bail!("{}: no response.k_n and response.stiffness", p.display());
-            };
-            if !(args.exponent > 0.0 && args.exponent.is_finite() && s0 > 0.0) {
-                bail!(
-                    "--exponent {} and the stiffness {s0} N/m of {} must be > 0",
-                    args.exponent,
-                    p.display()
-                );
-            }
-            let k = k0 * (args.target / s0).powf(1.0 / args.exponent);
-            eprintln!(
-                "k_n {k:.4e} N/m from {}: {s0:.4e} N/m at {k0:.4e} N/m, exponent {}",
-                p.display(),
-                args.exponent
-            );
-            k
         }
-        (None, Some(csv)) => {
-            let text = std::fs::read_to_string(csv)
-                .with_context(|| format!("reading the calibration {}", csv.display()))?;
-            let points = calibration::points_from_csv(&text)
-                .map_err(|e| anyhow::anyhow!("{}: {e}", csv.display()))?;
-            if points.len() < 2 {
-                bail!(
-                    "{}: a calibration needs two points to pick k_n, it has {}",
-                    csv.display(),
-                    points.len()
-                );
-            }
-            calibration::fit(points, vec![], args.target).k_for_target
+        calibration::fit(points, vec![], args.target).k_for_target
+    } else if !args.from_response.is_empty() {
+        match extrapolate(&args)? {
+            Ok(k) => k,
+            Err(accepted) => return emit(args.out.as_deref(), &accepted),
         }
-        (None, None) => bail!(
+    } else {
+        bail!(
             "give the contact stiffness: --kn <N/m>, --calibration <csv> or --from-response <json>"
-        ),
+        )
     };
     let pulse = LoadPulse::acela(&a.spec.geometry);
     eprintln!("k_n {k_n:.4e} N/m, load: {pulse}");
@@ -104,10 +142,5 @@ pub fn run(args: Args) -> Result<()> {
         "preparation_wall_s": a.report.wall_time,
         "response": r,
     });
-    let text = serde_json::to_string_pretty(&doc)?;
-    if let Some(out) = &args.out {
-        std::fs::write(out, &text).with_context(|| format!("writing {}", out.display()))?;
-    }
-    println!("{text}");
-    Ok(())
+    emit(args.out.as_deref(), &serde_json::to_string_pretty(&doc)?)
 }
