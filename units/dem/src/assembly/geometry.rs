@@ -165,3 +165,29 @@ pub(super) fn box_walls(g: &Geometry) -> Vec<Wall> {
         Wall::new(Vec3::new(0.0, hw, 0.0), Vec3::new(0.0, -1.0, 0.0)),
     ]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_slice_is_the_seed_box_across_one_rail_seat() {
+        let (s, seed) = (Geometry::slice(), Geometry::seed());
+        assert_eq!(s.validate(), Ok(()));
+        for (a, b) in [
+            (s.box_width, seed.box_width),
+            (s.depth_below_tie, seed.depth_below_tie),
+            (s.crib_depth, seed.crib_depth),
+            (s.tie_width, seed.tie_width),
+            (s.tie_height, seed.tie_height),
+        ] {
+            assert_eq!(a, b);
+        }
+        // the tie stub's share of the seed tie's footprint and mass: 0.8 / 2.6
+        assert!((s.load_share() - 0.8 / 2.6).abs() < 1e-15);
+        assert!((s.tie_mass - 300.0 * 0.8 / 2.6).abs() < 1e-12);
+        // the crib level runs to within 0.4 mm of the cut walls: no shoulder
+        assert_eq!(s.surface(0.499), s.crib_depth);
+        assert!(0.5 * s.box_length - s.crest() < 4e-4 + 1e-12);
+    }
+}
