@@ -292,3 +292,44 @@ fn a_size_scale_for_too_many_particles_is_refused_by_the_library() {
     );
     assert!(progress.is_empty(), "{progress:#?}");
 }
+
+/// `ballast response` with a contact stiffness, target or exponent that is not a positive finite
+/// number, no pulse, or a missing assembly or earlier response is refused naming the flag and
+/// the value (or the file), and writes nothing.
+#[test]
+fn bad_response_flags_are_refused_naming_flag_and_value() {
+    let dir = scratch("response");
+    let out = dir.join("r.json");
+    let out_s = out.display().to_string();
+    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("resources/default.bin");
+    let a = shipped.display().to_string();
+    for (flag, value) in [
+        ("--kn", "0"),
+        ("--kn", "-5"),
+        ("--kn", "NaN"),
+        ("--kn", "inf"),
+        ("--target", "0"),
+        ("--target", "NaN"),
+        ("--exponent", "-0.8"),
+        ("--accept-within", "-0.1"),
+        ("--pulses", "0"),
+    ] {
+        let mut args = vec!["response", &a, flag, value, "--out", &out_s];
+        if flag != "--kn" {
+            args.extend(["--kn", "1e7"]);
+        }
+        let err = refused(&args);
+        assert!(
+            err.contains(flag) && err.contains(value),
+            "{flag} {value}: {err}"
+        );
+        assert!(!out.exists(), "{flag} {value}: written");
+    }
+    let missing = dir.join("none.json").display().to_string();
+    let err = refused(&["response", &a, "--from-response", &missing, "--out", &out_s]);
+    assert!(err.contains(&missing), "{err}");
+    let err = refused(&["response", &missing, "--kn", "1e7", "--out", &out_s]);
+    assert!(err.contains(&missing), "{err}");
+    assert!(!out.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -13,7 +13,7 @@ pub struct Args {
     /// Assembly file.
     assembly: PathBuf,
     /// Normal contact stiffness (N/m; k_s = k_n/2).
-    #[arg(long, conflicts_with_all = ["calibration", "from_response"])]
+    #[arg(long, allow_negative_numbers = true, conflicts_with_all = ["calibration", "from_response"])]
     kn: Option<f64>,
     /// Calibration CSV of this assembly (`calibrate`'s): the k_n it picks for --target.
     #[arg(long, conflicts_with = "from_response")]
@@ -24,15 +24,15 @@ pub struct Args {
     #[arg(long, value_delimiter = ',', num_args = 1..=2)]
     from_response: Vec<PathBuf>,
     /// Exponent of K ∝ k_n^e for one --from-response (the shipped box's calibration: 0.822).
-    #[arg(long, default_value_t = 0.822)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.822)]
     exponent: f64,
     /// With --from-response: when the last given response is already within this fraction of
     /// --target, write it unchanged instead of running again.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     accept_within: Option<f64>,
     /// Target ballast support stiffness per crosstie seat for --calibration and
     /// --from-response (N/m).
-    #[arg(long, default_value_t = 1.2e8)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1.2e8)]
     target: f64,
     /// Pulses after the re-equilibration; the response is the last pulse's.
     #[arg(long, default_value_t = 3)]
@@ -100,6 +100,23 @@ fn extrapolate(args: &Args) -> Result<std::result::Result<f64, String>> {
 
 /// Runs the pulses and prints (and writes) the assembly's checks with the response.
 pub fn run(args: Args) -> Result<()> {
+    let positive = |flag: &str, v: Option<f64>, unit: &str| match v {
+        Some(v) if !(v.is_finite() && v > 0.0) => {
+            bail!("{flag} must be a finite value > 0 ({unit}), got {v}")
+        }
+        _ => Ok(()),
+    };
+    positive("--kn", args.kn, "N/m")?;
+    positive("--target", Some(args.target), "N/m")?;
+    positive("--exponent", Some(args.exponent), "-")?;
+    crate::non_negative(
+        "--accept-within",
+        args.accept_within,
+        "fraction of --target",
+    )?;
+    if args.pulses == 0 {
+        bail!("--pulses must be at least 1 (the response is the last pulse's), got 0");
+    }
     let a = Arc::new(Assembly::read(&args.assembly)?);
     let k_n = if let Some(k) = args.kn {
         k
