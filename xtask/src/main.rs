@@ -92,6 +92,9 @@ enum Task {
         /// Copy the summary to units/dem/results/size-study.csv.
         #[arg(long)]
         install: bool,
+        /// Only the preparation, the subgrade and the response as prepared (the cheap part).
+        #[arg(long)]
+        prepared_only: bool,
     },
 }
 
@@ -477,12 +480,14 @@ fn main() -> Result<()> {
             factors,
             out_dir,
             install,
+            prepared_only,
         } => {
             build_ballast(&ws, &[])?;
             let csv = size_study::run(
                 &ws.target.join("release").join("ballast"),
                 &ws.root.join(out_dir),
                 &factors,
+                prepared_only,
             )?;
             print!("{}", std::fs::read_to_string(&csv)?);
             if install {

@@ -125,15 +125,45 @@ fn factor_dir(dir: &Path, factor: &str) -> PathBuf {
 /// Runs the chain of each factor in `factors` (in order) into its folder under `dir` with a copy
 /// of the `ballast` binary `built`, then writes the summary of every factor whose chain is done
 /// to `dir/size-study.csv` and returns its path.
-pub fn run(built: &Path, dir: &Path, factors: &[String]) -> Result<PathBuf> {
+pub fn run(built: &Path, dir: &Path, factors: &[String], prepared_only: bool) -> Result<PathBuf> {
     for f in factors {
         let d = factor_dir(dir, f);
         println!("size factor {f}: {}", d.display());
-        chain::run(built, &d, &chain(&d, f))?;
+        let steps = chain(&d, f);
+        // preparation and subgrade, the response as prepared, then the rest
+        chain::run(built, &d, &steps[..2])?;
+        chain::run(built, &d, &[as_prepared(&d)])?;
+        if !prepared_only {
+            chain::run(built, &d, &steps[2..])?;
+        }
     }
     let csv = dir.join("size-study.csv");
     std::fs::write(&csv, summary(dir)?).with_context(|| format!("writing {}", csv.display()))?;
     Ok(csv)
+}
+
+/// The response at [`CONDITIONING_KN`] of the box on the subgrade before conditioning.
+fn as_prepared(dir: &Path) -> Step {
+    let (plate, out) = (
+        dir.join("subgrade.bin"),
+        dir.join("response-prepared-1e7.json"),
+    );
+    Step {
+        what: "response to the ACELA pulse as prepared, at the conditioning k_n",
+        output: out.clone(),
+        record: None,
+        args: [
+            "response",
+            &path(&plate),
+            "--kn",
+            CONDITIONING_KN,
+            "--out",
+            &path(&out),
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect(),
+    }
 }
 
 /// Columns of the summary.
@@ -178,7 +208,10 @@ fn summary(dir: &Path) -> Result<String> {
                 continue;
             }
             let doc: serde_json::Value = serde_json::from_str(&read(json)?)?;
-            let ratio = last10_ratio(&read(d.join("conditioning.csv"))?)?;
+            let ratio = match at {
+                "prepared-1e7" => String::new(),
+                _ => format!("{:.4}", last10_ratio(&read(d.join("conditioning.csv"))?)?),
+            };
             let r = &doc["response"];
             let num = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
             let (u, t) = (&r["under_tie"], &r["on_tie"]);
@@ -186,7 +219,7 @@ fn summary(dir: &Path) -> Result<String> {
             rows.push((
                 (f, at),
                 format!(
-                    "{f},{},{:.4},{ratio:.4},{at},{:.4e},{:.4e},{:.4e},{:.4},{:.4},{:.4},{:.4},{:.4},{},{:.2},{:.4},{:.4},{:.4},{:.4},{},{:.2},{:.4e},{:.1}",
+                    "{f},{},{:.4},{ratio},{at},{:.4e},{:.4e},{:.4e},{:.4},{:.4},{:.4},{:.4},{:.4},{},{:.2},{:.4},{:.4},{:.4},{:.4},{},{:.2},{:.4e},{:.1}",
                     doc["particles"],
                     num(&doc["checks"]["porosity"]),
                     num(&r["k_n"]),
