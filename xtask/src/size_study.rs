@@ -199,10 +199,14 @@ fn summary(dir: &Path) -> Result<String> {
         let read = |p: PathBuf| {
             std::fs::read_to_string(&p).with_context(|| format!("reading {}", p.display()))
         };
-        for (at, name) in [
+        for (order, (at, name)) in [
+            ("prepared-1e7", "response-prepared-1e7.json"),
             ("1e7", "response-1e7.json"),
             ("calibrated", "response.json"),
-        ] {
+        ]
+        .into_iter()
+        .enumerate()
+        {
             let json = d.join(name);
             if !json.exists() {
                 continue;
@@ -217,7 +221,7 @@ fn summary(dir: &Path) -> Result<String> {
             let (u, t) = (&r["under_tie"], &r["on_tie"]);
             let f = num(&doc["size_scale"]);
             rows.push((
-                (f, at),
+                (f, order),
                 format!(
                     "{f},{},{:.4},{ratio},{at},{:.4e},{:.4e},{:.4e},{:.4},{:.4},{:.4},{:.4},{:.4},{},{:.2},{:.4},{:.4},{:.4},{:.4},{},{:.2},{:.4e},{:.1}",
                     doc["particles"],
@@ -244,7 +248,7 @@ fn summary(dir: &Path) -> Result<String> {
             ));
         }
     }
-    rows.sort_by(|a, b| a.0 .0.total_cmp(&b.0 .0).then(a.0 .1.cmp(b.0 .1)));
+    rows.sort_by(|a, b| a.0 .0.total_cmp(&b.0 .0).then(a.0 .1.cmp(&b.0 .1)));
     let mut out = String::from(HEADER);
     out.push('\n');
     for (_, r) in rows {
