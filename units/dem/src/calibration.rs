@@ -169,13 +169,9 @@ impl Default for RunSpec {
     }
 }
 
-/// Re-equilibrates a simulation at its (new) stiffness under the tie's weight, then applies
-/// `spec.pulses` load cycles; returns (rise of the seats while re-equilibrating (m), cycles).
-pub fn run_pulses(
-    sim: &mut Sim,
-    pulse: &LoadPulse,
-    spec: &RunSpec,
-) -> Result<(f64, Vec<Cycle>), AssemblyError> {
+/// Re-equilibrates a simulation at its (new) stiffness under the tie's weight with the local
+/// damping of `spec` and takes the rest state as the reference; returns the rise of the seats (m).
+pub fn reequilibrate(sim: &mut Sim, spec: &RunSpec) -> Result<f64, AssemblyError> {
     let z0 = sim.seat_level();
     sim.settle_to_rest(
         spec.min_reequilibration,
@@ -183,7 +179,17 @@ pub fn run_pulses(
         spec.cycle.local_damping,
     )?;
     sim.rebase();
-    let rise = sim.seat_level() - z0;
+    Ok(sim.seat_level() - z0)
+}
+
+/// Re-equilibrates a simulation at its (new) stiffness under the tie's weight, then applies
+/// `spec.pulses` load cycles; returns (rise of the seats while re-equilibrating (m), cycles).
+pub fn run_pulses(
+    sim: &mut Sim,
+    pulse: &LoadPulse,
+    spec: &RunSpec,
+) -> Result<(f64, Vec<Cycle>), AssemblyError> {
+    let rise = reequilibrate(sim, spec)?;
     let mut cycles = Vec::with_capacity(spec.pulses);
     for _ in 0..spec.pulses.max(1) {
         cycles.push(load_cycle(sim, pulse, &spec.cycle)?);

@@ -7,7 +7,7 @@
 //! k_n, then `pulses` load cycles; everything is measured on the last one.
 
 use crate::assembly::{Assembly, AssemblyError};
-use crate::calibration::{LoadPulse, RunSpec};
+use crate::calibration::{reequilibrate, LoadPulse, RunSpec};
 use crate::conditioning::{load_cycle, load_cycle_observed};
 use crate::sim::{Sim, SimOptions};
 use dem_engine::Counterpart;
@@ -179,12 +179,7 @@ pub fn respond(
             ..SimOptions::default()
         },
     )?;
-    sim.settle_to_rest(
-        spec.min_reequilibration,
-        spec.max_reequilibration,
-        spec.cycle.local_damping,
-    )?;
-    sim.rebase();
+    reequilibrate(&mut sim, spec)?;
     for _ in 1..spec.pulses.max(1) {
         load_cycle(&mut sim, pulse, &spec.cycle)?;
     }
